@@ -47,6 +47,9 @@ struct ab_beam {
   ab_fem_dofmap *map;
   ab_fem_matrix *M, *Ke, *Kw, *G, *C;
   ab_beam_kind *kind;
+  ab_beam_table table; /* the section table as the elements evaluate it (beam_impl.h) */
+  double *tab_r;
+  ab_beam_sec *tab_sec;
 };
 
 const char *ab_beam_element_name(ab_beam_element e) {
@@ -88,34 +91,12 @@ static double col_at(const ab_input_sections *t, int c, int i, double f, double 
   return v[i] + f * (v[i + 1] - v[i]);
 }
 
-/* Section at radius r (linear in the table), factors applied, pitch added. */
-static ab_status section_interp(ab_ctx *ctx, const ab_input_model *mo, double r, double span_tol, ab_beam_sec *s) {
-  ab_status st = AB_OK;
+/* Section at table row k, factors applied, pitch added. */
+static void section_row(const ab_input_model *mo, int k, ab_beam_sec *s) {
   const ab_input_sections *t = &mo->sections;
   const ab_input_structure *fs = &mo->structure;
-  const double *R = t->col[AB_INPUT_COL_R];
-  int i = 0;
-  double f, tw;
-  AB_CHECK(r >= R[0] - span_tol && r <= R[t->n - 1] + span_tol, AB_E_INPUT,
-           "blade node at r = %.9g m is outside the section table (r = %.9g .. %.9g m)", r, R[0], R[t->n - 1]);
-  if (r <= R[0]) {
-    i = 0;
-    f = 0;
-  } else if (r >= R[t->n - 1]) {
-    i = t->n - 2;
-    f = 1;
-  } else {
-    int lo = 0, hi = t->n - 1;
-    while (hi - lo > 1) {
-      int mid = (lo + hi) / 2;
-      if (R[mid] <= r)
-        lo = mid;
-      else
-        hi = mid;
-    }
-    i = lo;
-    f = (r - R[i]) / (R[i + 1] - R[i]);
-  }
+  int i = k < t->n - 1 ? k : t->n - 2;
+  double f = k < t->n - 1 ? 0.0 : 1.0, tw;
   memset(s, 0, sizeof *s);
   s->m = fs->f_mass * col_at(t, AB_INPUT_COL_MASS, i, f, 0);
   s->EI_flap = fs->f_flap * col_at(t, AB_INPUT_COL_EI_FLAP, i, f, 0);
@@ -133,14 +114,17 @@ static ab_status section_interp(ab_ctx *ctx, const ab_input_model *mo, double r,
   s->e_tc = col_at(t, AB_INPUT_COL_TC_OFFSET, i, f, 0);
   s->e_sc = col_at(t, AB_INPUT_COL_SC_OFFSET, i, f, 0);
   s->kA2 = col_at(t, AB_INPUT_COL_KA2, i, f, 0);
-cleanup:
-  return st;
 }
 
-/* int_{a}^{b} m(s) s ds for m linear between (r0, m0) and (r1, m1), a, b inside [r0, r1] */
-static double moment1(double r0, double r1, double m0, double m1, double a, double b) {
-  double k = (m1 - m0) / (r1 - r0), c0 = m0 - k * r0, d = b - a;
-  return c0 * d * (a + b) / 2.0 + k * d * (a * a + a * b + b * b) / 3.0;
+/* Section at radius r from the beam's table (linear between stations, right limit at a step). */
+static ab_status section_interp(ab_ctx *ctx, const ab_beam *b, double r, ab_beam_sec *s) {
+  ab_status st = AB_OK;
+  const ab_beam_table *t = &b->table;
+  AB_CHECK(r >= t->r[0] - b->span_tol && r <= t->r[t->n - 1] + b->span_tol, AB_E_INPUT,
+           "blade node at r = %.9g m is outside the section table (r = %.9g .. %.9g m)", r, t->r[0], t->r[t->n - 1]);
+  ab_beam_table_eval(t, r, s);
+cleanup:
+  return st;
 }
 
 static ab_status elem_eval(ab_ctx *ctx, ab_beam_element e, const ab_beam_elem_in *in, ab_beam_elem_out *out) {
@@ -345,10 +329,14 @@ static ab_status check_model(ab_ctx *ctx, const ab_input_model *mo, const ab_bea
   for (size_t k = 0; k < sizeof req / sizeof *req; k++)
     AB_CHECK_AT(t->col[req[k]] != NULL, AB_E_INPUT, t->loc, "the section table has no '%s' column (%s), required",
                 ab_input_col_name((ab_input_col)req[k]), ab_input_col_unit((ab_input_col)req[k]));
-  for (int i = 0; i + 1 < t->n; i++)
-    AB_CHECK_AT(t->col[AB_INPUT_COL_R][i + 1] > t->col[AB_INPUT_COL_R][i], AB_E_INPUT,
-                t->row_loc ? t->row_loc[i + 1] : t->loc, "section stations must increase: r = %g m after %g m",
-                t->col[AB_INPUT_COL_R][i + 1], t->col[AB_INPUT_COL_R][i]);
+  for (int i = 0; i + 1 < t->n; i++) { /* a radius may repeat once inside the table: a step (beam_impl.h) */
+    const double *R = t->col[AB_INPUT_COL_R];
+    int step_ok = R[i + 1] == R[i] && i > 0 && i + 2 < t->n && R[i] > R[i - 1];
+    AB_CHECK_AT(R[i + 1] > R[i] || step_ok, AB_E_INPUT, t->row_loc ? t->row_loc[i + 1] : t->loc,
+                "section stations must increase: r = %g m after %g m (a radius may repeat once, inside the table, to "
+                "make a step)",
+                R[i + 1], R[i]);
+  }
   AB_CHECK_AT(mo->rotor.radius > mo->root.offset && mo->root.offset >= 0, AB_E_INPUT, mo->rotor.loc,
               "rotor radius %g m must exceed the root offset %g m (>= 0)", mo->rotor.radius, mo->root.offset);
   AB_CHECK_AT(
@@ -383,7 +371,7 @@ ab_status ab_beam_create(ab_ctx *ctx, const ab_input_model *model, const ab_beam
   ab_status st = AB_OK;
   ab_beam *b = NULL;
   ab_beam_opts o;
-  ab_beam_sec *nsec = NULL;
+  ab_beam_sec nsec_dummy;
   ab_fem_triplet *tC = NULL;
   chain_pattern cp = {0, NULL, NULL, NULL};
   double *vM = NULL, *vK = NULL, *vW = NULL, *vG = NULL;
@@ -437,14 +425,26 @@ ab_status ab_beam_create(ab_ctx *ctx, const ab_input_model *model, const ab_beam
                   "(relative error bound eps (L/h)^4 = %.1e); 100-200 elements are accurate to about 1e-9",
                   b->n_el, hmin, est);
   }
-  AB_ALLOC(nsec, b->n_nodes);
-  for (int i = 0; i < b->n_nodes; i++) AB_TRY(section_interp(ctx, model, b->node_r[i], span_tol, &nsec[i]));
+  /* ---- the section table as the elements evaluate it: every property at every quadrature point */
+  {
+    const ab_input_sections *t = &model->sections;
+    AB_ALLOC(b->tab_r, t->n);
+    AB_ALLOC(b->tab_sec, t->n);
+    for (int k = 0; k < t->n; k++) {
+      b->tab_r[k] = t->col[AB_INPUT_COL_R][k];
+      section_row(model, k, &b->tab_sec[k]);
+    }
+    b->table.n = t->n;
+    b->table.r = b->tab_r;
+    b->table.sec = b->tab_sec;
+  }
+  for (int i = 0; i < b->n_nodes; i++) AB_TRY(section_interp(ctx, b, b->node_r[i], &nsec_dummy));
 
-  /* ---- centrifugal tension per Omega^2 at every node (blade outboard + point masses at or outboard) */
+  /* ---- centrifugal tension per Omega^2 at every node (blade outboard + point masses at or outboard),
+          exact integral of the piecewise-linear table */
   AB_ALLOC(tail, b->n_nodes);
   for (int e = b->n_el - 1; e >= 0; e--)
-    tail[e] =
-        tail[e + 1] + moment1(b->node_r[e], b->node_r[e + 1], nsec[e].m, nsec[e + 1].m, b->node_r[e], b->node_r[e + 1]);
+    tail[e] = tail[e + 1] + ab_beam_table_moment1(&b->table, b->node_r[e], b->node_r[e + 1]);
   for (int p = 0; p < model->n_point_masses; p++) {
     const ab_input_point_mass *pm = &model->point_masses[p];
     AB_CHECK_AT(pm->r >= b->node_r[0] - span_tol && pm->r <= b->node_r[b->n_el] + span_tol, AB_E_INPUT, pm->loc,
@@ -460,13 +460,19 @@ ab_status ab_beam_create(ab_ctx *ctx, const ab_input_model *model, const ab_beam
   AB_ALLOC(b->el, b->n_el);
   for (int e = 0; e < b->n_el; e++) {
     ab_beam_elem_in *in = &b->el[e];
+    int ns;
     in->r0 = b->node_r[e];
     in->r1 = b->node_r[e + 1];
-    in->s0 = nsec[e];
-    in->s1 = nsec[e + 1];
+    in->table = &b->table;
+    ab_beam_elem_end_sections(in);
     in->T1_coef = tail[e + 1];
     in->precone = model->rotor.precone;
     in->n_gauss = o.n_gauss > 0 ? o.n_gauss : 4;
+    ns = ab_beam_elem_n_inner_stations(in);
+    AB_CHECK_AT(ns < AB_BEAM_QUAD_MAXSUB, AB_E_INPUT, model->mesh_loc,
+                "blade element %d (r = %g .. %g m) holds %d section stations, at most %d per element: use more "
+                "elements (blade.elements or --elements)",
+                e + 1, in->r0, in->r1, ns, AB_BEAM_QUAD_MAXSUB - 1);
   }
 
   /* ---- layout from the first element */
@@ -548,7 +554,7 @@ ab_status ab_beam_create(ab_ctx *ctx, const ab_input_model *model, const ab_beam
     L = b->el[e].r1 - b->el[e].r0;
     xi = (pm->r - b->el[e].r0) / L;
     xi = xi < 0 ? 0 : xi > 1 ? 1 : xi;
-    AB_TRY(section_interp(ctx, model, pm->r, span_tol, &sp));
+    AB_TRY(section_interp(ctx, b, pm->r, &sp));
     ci = cos(sp.theta_I);
     si = sin(sp.theta_I);
     c[0] = 0, c[1] = ci, c[2] = si;
@@ -644,7 +650,6 @@ cleanup:
   ab_free(vK);
   ab_free(vW);
   ab_free(vG);
-  ab_free(nsec);
   ab_free(tail);
   ab_free(eo);
   ab_free(A);
@@ -665,6 +670,8 @@ void ab_beam_destroy(ab_beam **beam) {
   ab_fem_matrix_destroy(&b->C);
   ab_fem_dofmap_destroy(&b->map);
   ab_free(b->kind);
+  ab_free(b->tab_r);
+  ab_free(b->tab_sec);
   ab_free(b->el);
   ab_free(b->node_r);
   ab_free(b);

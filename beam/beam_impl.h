@@ -20,14 +20,67 @@ typedef struct ab_beam_sec {
   double kA2;               /* m^2, tension-torsion term T kA2 phi'' */
 } ab_beam_sec;
 
+/* The blade's section table as the elements see it: stations at radii r (m from the rotor centre,
+ * non-decreasing; two equal radii make a step, the left and right limits of a discontinuity) with the
+ * section at each (factors and pitch applied). Properties are linear in r between stations. Owned by
+ * the beam (beam.c builds it once from the model's section table). */
+typedef struct ab_beam_table {
+  int n;                   /* stations, >= 2 */
+  const double *r;         /* n radii */
+  const ab_beam_sec *sec;  /* n sections */
+} ab_beam_table;
+
 typedef struct ab_beam_elem_in {
   double r0, r1;            /* radii of the element's nodes measured along the blade axis from the rotor centre (m) */
   ab_beam_sec s0, s1;       /* sections at r0 and r1 */
   double T1_coef;           /* centrifugal tension at r1 per unit Omega^2 (N s^2): everything outboard of r1,
                                blade and point masses; the element adds its own mass inboard of r1 */
   double precone;           /* rad, blade axis above the rotor plane */
-  int n_gauss;              /* Gauss points (>= 2) */
+  int n_gauss;              /* Gauss points (>= 2) per sub-interval (see ab_beam_quad) */
+  const ab_beam_table *table; /* NULL: sections linear between s0 and s1 (elements built by hand);
+                                 else every property is evaluated from the table at the quadrature
+                                 points, and s0, s1 are the table's values at r0 and r1 */
 } ab_beam_elem_in;
+
+/* Element quadrature on the section table: the element [r0, r1] is split at every table station
+ * strictly inside it (farther than 1e-9 L from its ends) into sub-intervals on which the properties
+ * are linear, and each sub-interval gets n_gauss Gauss-Legendre points, so kinks and steps of the table
+ * are integrated exactly like the smooth parts. Without a table: one sub-interval. */
+#define AB_BEAM_QUAD_MAXSUB 32
+#define AB_BEAM_GAUSS_MAX 8
+#define AB_BEAM_QUAD_MAX (AB_BEAM_QUAD_MAXSUB * AB_BEAM_GAUSS_MAX)
+typedef struct ab_beam_quad {
+  int n, nsub, nq;                      /* points, sub-intervals, points per sub-interval (point k lies in
+                                           sub-interval k / nq) */
+  double xi[AB_BEAM_QUAD_MAX];          /* local fraction (x - r0) / L of each point */
+  double w[AB_BEAM_QUAD_MAX];           /* weights on [0, 1] (sum 1) */
+  int iv[AB_BEAM_QUAD_MAX];             /* table interval of each point (-1 without a table) */
+  double sub[AB_BEAM_QUAD_MAXSUB + 1];  /* sub-interval bounds in xi: 0 = sub[0] < ... < sub[nsub] = 1 */
+} ab_beam_quad;
+
+/* Gauss-Legendre abscissae and weights on [-1, 1] for 2..8 points (Abramowitz & Stegun table 25.4). */
+extern const double ab_beam_gauss_x[AB_BEAM_GAUSS_MAX + 1][AB_BEAM_GAUSS_MAX];
+extern const double ab_beam_gauss_w[AB_BEAM_GAUSS_MAX + 1][AB_BEAM_GAUSS_MAX];
+
+/* Number of table stations strictly inside the element (what ab_beam_quad_setup splits at). */
+int ab_beam_elem_n_inner_stations(const ab_beam_elem_in *in);
+/* Quadrature of the element with nq (2..8) points per sub-interval. Returns 1 when the element holds
+ * more than AB_BEAM_QUAD_MAXSUB - 1 stations (the assembler refuses such meshes first), else 0. */
+int ab_beam_quad_setup(const ab_beam_elem_in *in, int nq, ab_beam_quad *q);
+/* Section at local fraction xi in [0, 1] and its x-derivative (ds may be NULL; per metre), from the table
+ * (interval iv, or iv < 0: the interval holding xi, right limit at a step) or linear between s0 and s1.
+ * A GA that is <= 0 at either end of the interval is 0 (shear-rigid) on the whole interval. */
+void ab_beam_elem_section(const ab_beam_elem_in *in, double xi, int iv, ab_beam_sec *s, ab_beam_sec *ds);
+/* Centrifugal tension per Omega^2 at radius x in [r0, r1]: T1_coef + int_x^{r1} m s ds, exact for the
+ * piecewise-linear table (or the linear s0, s1 mass). */
+double ab_beam_elem_tension(const ab_beam_elem_in *in, double x);
+/* Set in->s0, in->s1 from in->table: the values at r0 and r1 seen from inside the element (a step at a
+ * node belongs to both sides). No-op without a table. */
+void ab_beam_elem_end_sections(ab_beam_elem_in *in);
+/* Section at radius r (right limit at a step; the end values continue outside the table). */
+void ab_beam_table_eval(const ab_beam_table *t, double r, ab_beam_sec *s);
+/* int_a^b m(s) s ds over the table (exact, piecewise linear m; the table's end values continue outside). */
+double ab_beam_table_moment1(const ab_beam_table *t, double a, double b);
 
 #define AB_BEAM_ELEM_MAXDOF 16
 

@@ -89,33 +89,6 @@ enum {
   D_PM = 12, D_UA = 13, D_UB = 14
 };
 
-/* Gauss-Legendre points and weights on [-1, 1] (Abramowitz & Stegun table 25.4). */
-static const double gl_x[FLT_MAX_GAUSS + 1][FLT_MAX_GAUSS] = {
-    {0}, {0},
-    {-0.57735026918962576451, 0.57735026918962576451},
-    {-0.77459666924148337704, 0.0, 0.77459666924148337704},
-    {-0.86113631159405257522, -0.33998104358485626480, 0.33998104358485626480, 0.86113631159405257522},
-    {-0.90617984593866399280, -0.53846931010568309104, 0.0, 0.53846931010568309104, 0.90617984593866399280},
-    {-0.93246951420315202781, -0.66120938646626451366, -0.23861918608319690863, 0.23861918608319690863,
-     0.66120938646626451366, 0.93246951420315202781},
-    {-0.94910791234275852453, -0.74153118559939443986, -0.40584515137739716691, 0.0, 0.40584515137739716691,
-     0.74153118559939443986, 0.94910791234275852453},
-    {-0.96028985649753623168, -0.79666647741362673959, -0.52553240991632898582, -0.18343464249564980494,
-     0.18343464249564980494, 0.52553240991632898582, 0.79666647741362673959, 0.96028985649753623168}};
-static const double gl_w[FLT_MAX_GAUSS + 1][FLT_MAX_GAUSS] = {
-    {0}, {0},
-    {1.0, 1.0},
-    {0.55555555555555555556, 0.88888888888888888889, 0.55555555555555555556},
-    {0.34785484513745385737, 0.65214515486254614263, 0.65214515486254614263, 0.34785484513745385737},
-    {0.23692688505618908751, 0.47862867049936646804, 0.56888888888888888889, 0.47862867049936646804,
-     0.23692688505618908751},
-    {0.17132449237917034504, 0.36076157304813860757, 0.46791393457269104739, 0.46791393457269104739,
-     0.36076157304813860757, 0.17132449237917034504},
-    {0.12948496616886969327, 0.27970539148927666790, 0.38183005050511894495, 0.41795918367346938776,
-     0.38183005050511894495, 0.27970539148927666790, 0.12948496616886969327},
-    {0.10122853629037625915, 0.22238103445337447054, 0.31370664587788728734, 0.36268378337836198297,
-     0.36268378337836198297, 0.31370664587788728734, 0.22238103445337447054, 0.10122853629037625915}};
-
 /* Section quantities at one point, offsets and second moments relative to the DOF (shear-centre) axis. */
 typedef struct flt_pt {
   double m, EI_flap, EI_lag, GJ, EA, kA2;
@@ -126,22 +99,22 @@ typedef struct flt_pt {
   double Jyy, Jyz, Jzz;   /* mass second moments about the DOF axis */
 } flt_pt;
 
-static double lerp(double a, double b, double t) { return a + (b - a) * t; }
-
-static void section_at(const ab_beam_sec *s0, const ab_beam_sec *s1, double t, flt_pt *p) {
-  double m = lerp(s0->m, s1->m, t), th = lerp(s0->theta, s1->theta, t), thI = lerp(s0->theta_I, s1->theta_I, t);
-  double e_cg = lerp(s0->e_cg, s1->e_cg, t), e_tc = lerp(s0->e_tc, s1->e_tc, t), e_sc = lerp(s0->e_sc, s1->e_sc, t);
-  double I_flap = lerp(s0->I_flap, s1->I_flap, t), I_lag = lerp(s0->I_lag, s1->I_lag, t);
+/* Section quantities at local fraction t (table interval iv, or -1: found; beam_impl.h); ds: d/dx (may be NULL). */
+static void section_at(const ab_beam_elem_in *in, double t, int iv, flt_pt *p, ab_beam_sec *ds) {
+  ab_beam_sec s;
+  ab_beam_elem_section(in, t, iv, &s, ds);
+  const double m = s.m, th = s.theta, thI = s.theta_I, e_cg = s.e_cg, e_tc = s.e_tc, e_sc = s.e_sc;
+  const double I_flap = s.I_flap, I_lag = s.I_lag;
   double ci = cos(thI), si = sin(thI);
   double Jyy = I_lag * ci * ci + I_flap * si * si, Jzz = I_lag * si * si + I_flap * ci * ci;
   double Jyz = (I_lag - I_flap) * si * ci;
   double gy, gz; /* centre of mass from the reference axis */
   p->m = m;
-  p->EI_flap = lerp(s0->EI_flap, s1->EI_flap, t);
-  p->EI_lag = lerp(s0->EI_lag, s1->EI_lag, t);
-  p->GJ = lerp(s0->GJ, s1->GJ, t);
-  p->EA = lerp(s0->EA, s1->EA, t);
-  p->kA2 = lerp(s0->kA2, s1->kA2, t);
+  p->EI_flap = s.EI_flap;
+  p->EI_lag = s.EI_lag;
+  p->GJ = s.GJ;
+  p->EA = s.EA;
+  p->kA2 = s.kA2;
   p->ct = cos(th);
   p->st = sin(th);
   p->eA = e_tc - e_sc;
@@ -344,11 +317,15 @@ ab_status ab_beam_elem_flt(ab_ctx *ctx, const ab_beam_elem_in *in, ab_beam_elem_
   ab_status st = AB_OK;
   double L, sp, cp;
   int ng;
+  ab_beam_quad quad; /* 5 kB */
   AB_CHECK(in && out, AB_E_USAGE, "flt element: NULL argument");
   AB_CHECK(isfinite(in->r0) && isfinite(in->r1) && in->r1 > in->r0, AB_E_INPUT,
            "flt element: node radii must increase, got r0 = %g m, r1 = %g m", in->r0, in->r1);
   AB_CHECK(in->n_gauss >= 2 && in->n_gauss <= FLT_MAX_GAUSS, AB_E_USAGE,
            "flt element: n_gauss must be 2..%d, got %d", FLT_MAX_GAUSS, in->n_gauss);
+  AB_CHECK(ab_beam_elem_n_inner_stations(in) < AB_BEAM_QUAD_MAXSUB, AB_E_USAGE,
+           "flt element [%g, %g] m holds %d section stations, at most %d: use more elements", in->r0, in->r1,
+           ab_beam_elem_n_inner_stations(in), AB_BEAM_QUAD_MAXSUB - 1);
   AB_CHECK(isfinite(in->T1_coef) && in->T1_coef >= 0.0, AB_E_INPUT,
            "flt element: tip tension coefficient T1_coef must be >= 0 [N s^2], got %g", in->T1_coef);
   AB_CHECK(isfinite(in->precone), AB_E_INPUT, "flt element: precone is not finite");
@@ -376,16 +353,16 @@ ab_status ab_beam_elem_flt(ab_ctx *ctx, const ab_beam_elem_in *in, ab_beam_elem_
   cp = cos(in->precone);
   ng = in->n_gauss < FLT_MIN_GAUSS ? FLT_MIN_GAUSS : in->n_gauss;
   {
-    const double m0 = in->s0.m, dm = in->s1.m - in->s0.m, r0 = in->r0;
-    for (int g = 0; g < ng; g++) {
-      const double xi = 0.5 * (gl_x[ng][g] + 1.0), wt = 0.5 * gl_w[ng][g] * L;
+    ab_beam_quad *qd = &quad;
+    (void)ab_beam_quad_setup(in, ng, qd); /* station count checked above */
+    for (int g = 0; g < qd->n; g++) {
+      const double xi = qd->xi[g], wt = qd->w[g] * L;
       double B[NG * NDOF], Dm[NG * NG], Dk[NG * NG], Dw[NG * NG], Dg[NG * NG];
       flt_pt p;
-      /* tau = T1_coef + integral_{x}^{r1} m(s) s ds with m linear, s = r0 + L zeta */
-      double tau = in->T1_coef + L * (m0 * r0 * (1.0 - xi) + (m0 * L + dm * r0) * (1.0 - xi * xi) / 2.0 +
-                                      dm * L * (1.0 - xi * xi * xi) / 3.0);
-      section_at(&in->s0, &in->s1, xi, &p);
-      coefficients(&p, tau, r0 + L * xi, sp, cp, Dm, Dk, Dw, Dg);
+      /* tau = T1_coef + integral_{x}^{r1} m(s) s ds, exact on the section table */
+      double tau = ab_beam_elem_tension(in, in->r0 + L * xi);
+      section_at(in, xi, qd->iv[g], &p, NULL);
+      coefficients(&p, tau, in->r0 + L * xi, sp, cp, Dm, Dk, Dw, Dg);
       shape_rows(xi, L, B);
       add_btdb(B, Dm, wt, out->M);
       add_btdb(B, Dk, wt, out->Ke);
@@ -407,11 +384,12 @@ void ab_beam_elem_flt_interp(const ab_beam_elem_in *in, const double *q, double 
     for (int j = 0; j < NDOF; j++) acc += B[k * NDOF + j] * q[j];
     gv[k] = acc;
   }
-  section_at(&in->s0, &in->s1, xi, &p);
+  ab_beam_sec sc, ds;
+  ab_beam_elem_section(in, xi, -1, &sc, &ds);
+  section_at(in, xi, -1, &p, NULL);
   {
     /* reference axis = DOF (shear-centre) axis - a: d = (u + v' a_y + w' a_z, v + phi a_z, w - phi a_y) */
-    const double esc = lerp(in->s0.e_sc, in->s1.e_sc, xi), desc = (in->s1.e_sc - in->s0.e_sc) / L;
-    const double dth = (in->s1.theta - in->s0.theta) / L;
+    const double esc = sc.e_sc, desc = ds.e_sc, dth = ds.theta;
     const double dayx = desc * p.ct - esc * p.st * dth, dazx = desc * p.st + esc * p.ct * dth; /* d a / dx */
     out[AB_BEAM_U] = gv[G_U] + gv[G_V1] * p.ay + gv[G_W1] * p.az;
     out[AB_BEAM_V] = gv[G_V] + gv[G_P] * p.az;

@@ -65,61 +65,9 @@
 
 #include "beam/beam_impl.h"
 
-#define NQ_MAX 8
-
-static const double gauss_x[NQ_MAX + 1][NQ_MAX] = {
-    {0},
-    {0},
-    {-0.5773502691896257645, 0.5773502691896257645},
-    {-0.7745966692414833770, 0.0, 0.7745966692414833770},
-    {-0.8611363115940525752, -0.3399810435848562648, 0.3399810435848562648, 0.8611363115940525752},
-    {-0.9061798459386639928, -0.5384693101056830910, 0.0, 0.5384693101056830910, 0.9061798459386639928},
-    {-0.9324695142031520278, -0.6612093864662645137, -0.2386191860831969086, 0.2386191860831969086,
-     0.6612093864662645137, 0.9324695142031520278},
-    {-0.9491079123427585245, -0.7415311855993944399, -0.4058451513773971669, 0.0, 0.4058451513773971669,
-     0.7415311855993944399, 0.9491079123427585245},
-    {-0.9602898564975362317, -0.7966664774136267396, -0.5255324099163289858, -0.1834346424956498049,
-     0.1834346424956498049, 0.5255324099163289858, 0.7966664774136267396, 0.9602898564975362317}};
-static const double gauss_w[NQ_MAX + 1][NQ_MAX] = {
-    {0},
-    {0},
-    {1.0, 1.0},
-    {0.5555555555555555556, 0.8888888888888888889, 0.5555555555555555556},
-    {0.3478548451374538574, 0.6521451548625461426, 0.6521451548625461426, 0.3478548451374538574},
-    {0.2369268850561890875, 0.4786286704993664680, 0.5688888888888888889, 0.4786286704993664680, 0.2369268850561890875},
-    {0.1713244923791703450, 0.3607615730481386076, 0.4679139345726910474, 0.4679139345726910474, 0.3607615730481386076,
-     0.1713244923791703450},
-    {0.1294849661688696933, 0.2797053914892766679, 0.3818300505051189449, 0.4179591836734693878, 0.3818300505051189449,
-     0.2797053914892766679, 0.1294849661688696933},
-    {0.1012285362903762591, 0.2223810344533744706, 0.3137066458778872873, 0.3626837833783619830, 0.3626837833783619830,
-     0.3137066458778872873, 0.2223810344533744706, 0.1012285362903762591}};
+#define NQ_MAX AB_BEAM_QUAD_MAX /* quadrature points of an element (all sub-intervals) */
 
 enum { ND = 12 }; /* element DOFs */
-
-/* Section at local fraction t in [0, 1] (linear between the end sections). */
-static void section_at(const ab_beam_elem_in *in, double t, ab_beam_sec *s) {
-  const ab_beam_sec *a = &in->s0, *b = &in->s1;
-#define LIN(f) s->f = a->f + t * (b->f - a->f)
-  LIN(m);
-  LIN(EI_flap);
-  LIN(EI_lag);
-  LIN(GJ);
-  LIN(EA);
-  LIN(GA_flap);
-  LIN(GA_lag);
-  LIN(I_flap);
-  LIN(I_lag);
-  LIN(theta);
-  LIN(theta_I);
-  LIN(e_cg);
-  LIN(e_tc);
-  LIN(e_sc);
-  LIN(kA2);
-#undef LIN
-  /* shear rigidity is a property of the element, not interpolated towards zero */
-  if (a->GA_flap <= 0 || b->GA_flap <= 0) s->GA_flap = 0;
-  if (a->GA_lag <= 0 || b->GA_lag <= 0) s->GA_lag = 0;
-}
 
 /* Section compliance: C4 (4x4, (eps, kv, kw, tau) per (N, mv, mw, T)) and shear compliance Sinv (2x2).
  * Returns 0, or 1 when the section stiffness is not positive definite. */
@@ -169,10 +117,10 @@ static int section_compliance(const ab_beam_sec *s, double C4[16], double Sinv[4
 
 /* Strains per unit end load at local coordinate s: E (4x6) = C4 Phi(s), G2 (2x6) = Sinv Gamma.
  * End-load order (N, Fv, Fw, T, Mv, Mw) = slot order. */
-static int strains_at(const ab_beam_elem_in *in, double L, double s, double E[24], double G2[12]) {
+static int strains_at(const ab_beam_elem_in *in, double L, double s, int iv, double E[24], double G2[12]) {
   ab_beam_sec sec;
   double C4[16], Si[4];
-  section_at(in, s / L, &sec);
+  ab_beam_elem_section(in, s / L, iv, &sec, NULL);
   if (section_compliance(&sec, C4, Si)) return 1;
   /* Phi: sigma = (N, mv, mw, T); N = P0; mv = P4 + (L-s) P1; mw = P5 + (L-s) P2; T = P3 */
   for (int i = 0; i < 4; i++) {
@@ -226,35 +174,52 @@ static int spd_inverse6(double A[36]) {
 
 /* Strains per unit end load at the element's Gauss points (the only section evaluations of an element). */
 typedef struct elem_pts {
-  int nq;
-  double L, xi[NQ_MAX], wq[NQ_MAX]; /* points on [0, 1], weights summing to 1 */
+  int nq;                           /* points (all sub-intervals) */
+  double L, *xi, *wq;               /* points on [0, 1], weights summing to 1 (the quadrature's) */
+  ab_beam_quad quad;                /* sub-intervals of the section table (beam_impl.h) */
   double E[NQ_MAX][24], G2[NQ_MAX][12];
 } elem_pts;
 
+/* Returns 1 when a section is not positive definite, 2 when the element holds too many table stations. */
 static int pts_setup(const ab_beam_elem_in *in, int nq, elem_pts *p) {
-  p->nq = nq;
+  if (ab_beam_quad_setup(in, nq, &p->quad)) return 2;
+  p->nq = p->quad.n;
+  p->xi = p->quad.xi;
+  p->wq = p->quad.w;
   p->L = in->r1 - in->r0;
-  for (int k = 0; k < nq; k++) {
-    p->xi[k] = 0.5 * (1.0 + gauss_x[nq][k]);
-    p->wq[k] = 0.5 * gauss_w[nq][k];
-    if (strains_at(in, p->L, p->xi[k] * p->L, p->E[k], p->G2[k])) return 1;
-  }
+  for (int k = 0; k < p->nq; k++)
+    if (strains_at(in, p->L, p->xi[k] * p->L, p->quad.iv[k], p->E[k], p->G2[k])) return 1;
   return 0;
 }
 
-/* Spectral integration weights on the Gauss points: for f interpolated through them (degree nq - 1),
- * int_0^xi f = sum_k w1[k] f_k and int_0^xi (xi - t) f(t) dt = sum_k w2[k] f_k (t in [0, 1]). */
+/* Spectral integration weights on the Gauss points, sub-interval by sub-interval: for f interpolated
+ * through the points of each sub-interval (degree nq - 1 there), int_0^xi f = sum_k w1[k] f_k and
+ * int_0^xi (xi - t) f(t) dt = sum_k w2[k] f_k (t in [0, 1]). Sub-intervals wholly below xi contribute
+ * their Gauss weights, the one holding xi its interpolant integrated on [a, xi]. */
 static void int_weights(const elem_pts *p, double xi, double w1[NQ_MAX], double w2[NQ_MAX]) {
-  int nq = p->nq;
-  for (int k = 0; k < nq; k++) w1[k] = w2[k] = 0;
-  for (int q = 0; q < nq; q++) { /* Gauss on [0, xi]: exact for the degree-nq integrands */
-    double t = xi * p->xi[q], wt = xi * p->wq[q];
-    for (int k = 0; k < nq; k++) {
-      double l = 1.0;
-      for (int j = 0; j < nq; j++)
-        if (j != k) l *= (t - p->xi[j]) / (p->xi[k] - p->xi[j]);
-      w1[k] += wt * l;
-      w2[k] += wt * (xi - t) * l;
+  const ab_beam_quad *qd = &p->quad;
+  int nq = qd->nq;
+  for (int k = 0; k < p->nq; k++) w1[k] = w2[k] = 0;
+  for (int j = 0; j < qd->nsub; j++) {
+    double a = qd->sub[j], b = qd->sub[j + 1];
+    const double *xs = qd->xi + j * nq, *ws = qd->w + j * nq;
+    if (a >= xi) break;
+    if (b <= xi) {
+      for (int k = 0; k < nq; k++) {
+        w1[j * nq + k] += ws[k];
+        w2[j * nq + k] += ws[k] * (xi - xs[k]);
+      }
+      continue;
+    }
+    for (int q = 0; q < nq; q++) { /* Gauss on [a, xi]: exact for the degree-nq integrands */
+      double t = a + 0.5 * (xi - a) * (1.0 + ab_beam_gauss_x[nq][q]), wt = 0.5 * (xi - a) * ab_beam_gauss_w[nq][q];
+      for (int k = 0; k < nq; k++) {
+        double l = 1.0;
+        for (int i = 0; i < nq; i++)
+          if (i != k) l *= (t - xs[i]) / (xs[k] - xs[i]);
+        w1[j * nq + k] += wt * l;
+        w2[j * nq + k] += wt * (xi - t) * l;
+      }
     }
   }
 }
@@ -351,13 +316,6 @@ static void add_atxa(double *out, const double *A, const double *X, double w) {
     }
 }
 
-/* Tension per Omega^2 at radius x inside [r0, r1]: element's own mass outboard of x (linear m). */
-static double own_tension(const ab_beam_elem_in *in, double x) {
-  double L = in->r1 - in->r0, b = (in->s1.m - in->s0.m) / L, a = in->s0.m - b * in->r0, r1 = in->r1;
-  double d = r1 - x;
-  return a * d * (r1 + x) / 2.0 + b * d * (r1 * r1 + r1 * x + x * x) / 3.0;
-}
-
 /* First and second mass moments of the section about the shear-centre axis (the DOF axis):
  * about the elastic (reference) axis S = m e_cg c_I, Q = I_lag c_I c_I^T + I_flap n_I n_I^T; moved by
  * b = e_sc c (parallel-axis rule Q_b = Q - S b^T - b S^T + m b b^T). */
@@ -413,9 +371,13 @@ ab_status ab_beam_elem_timoshenko(ab_ctx *ctx, const ab_beam_elem_in *in, ab_bea
   L = in->r1 - in->r0;
   nq = in->n_gauss;
   AB_CHECK(L > 0 && isfinite(L), AB_E_INPUT, "beam element [%g, %g] m: length must be positive", in->r0, in->r1);
-  AB_CHECK(nq >= 2 && nq <= NQ_MAX, AB_E_USAGE, "timoshenko element: %d Gauss points, expected 2..%d", nq, NQ_MAX);
+  AB_CHECK(nq >= 2 && nq <= AB_BEAM_GAUSS_MAX, AB_E_USAGE, "timoshenko element: %d Gauss points, expected 2..%d", nq,
+           AB_BEAM_GAUSS_MAX);
   AB_TRY(check_section(ctx, in, &in->s0, in->r0));
   AB_TRY(check_section(ctx, in, &in->s1, in->r1));
+  AB_CHECK(ab_beam_elem_n_inner_stations(in) < AB_BEAM_QUAD_MAXSUB, AB_E_USAGE,
+           "beam element [%g, %g] m holds %d section stations, at most %d: use more elements", in->r0, in->r1,
+           ab_beam_elem_n_inner_stations(in), AB_BEAM_QUAD_MAXSUB - 1);
   AB_CHECK(!pts_setup(in, nq, &p) && !end_loads(&p, K11, KB), AB_E_SINGULAR,
            "beam element [%g, %g] m: the stiffness is singular there: the section stiffnesses (EI_flap, EI_lag, GJ, EA) "
            "are too small to be represented (a zero-stiffness span); check the section table between these radii",
@@ -449,13 +411,13 @@ ab_status ab_beam_elem_timoshenko(ab_ctx *ctx, const ab_beam_elem_in *in, ab_bea
       }
   }
 
-  for (int g = 0; g < nq; g++) {
-    double x = 0.5 * L * (1.0 + gauss_x[nq][g]), wg = 0.5 * L * gauss_w[nq][g];
+  for (int g = 0; g < p.nq; g++) {
+    double x = L * p.xi[g], wg = L * p.wq[g];
     double N[72], Ns[24], A[72], Ms[36], Gs[36], Ks[36], S[3], Q[9];
     double r = in->r0 + x, T, phip[ND], kap[2][ND];
     const double *E = p.E[g];
     ab_beam_sec sec;
-    section_at(in, x / L, &sec);
+    ab_beam_elem_section(in, p.xi[g], p.quad.iv[g], &sec, NULL);
     shape_at(&p, KB, p.xi[g], g, N, Ns);
     /* z = (u, v, w, phi, -beta_w, beta_v) */
     memcpy(A, N, 4 * ND * sizeof *A);
@@ -469,7 +431,7 @@ ab_status ab_beam_elem_timoshenko(ab_ctx *ctx, const ab_beam_elem_in *in, ab_bea
     add_atxa(out->G, A, Gs, wg);
     add_atxa(out->Kw, A, Ks, wg);
     /* geometric stiffness of the centrifugal tension (per Omega^2) */
-    T = in->T1_coef + own_tension(in, r);
+    T = ab_beam_elem_tension(in, r);
     for (int i = 0; i < ND; i++)
       for (int j = 0; j < ND; j++) out->Kw[i * ND + j] += wg * T * (Ns[i] * Ns[j] + Ns[ND + i] * Ns[ND + j]);
     /* strain fields per nodal DOF: phi' = tau, curvatures kappa_v, kappa_w (= beta') */
@@ -502,9 +464,9 @@ cleanup:
 
 void ab_beam_elem_timoshenko_interp(const ab_beam_elem_in *in, const double *q, double xi, double out[8]) {
   double L = in->r1 - in->r0, K11[36], KB[72], N[72], Ns[24], E[24], G2[12], w1[NQ_MAX], w2[NQ_MAX], H[36];
-  int nq = in->n_gauss < 2 ? 2 : in->n_gauss > NQ_MAX ? NQ_MAX : in->n_gauss;
+  int nq = in->n_gauss < 2 ? 2 : in->n_gauss > AB_BEAM_GAUSS_MAX ? AB_BEAM_GAUSS_MAX : in->n_gauss;
   elem_pts p;
-  if (!(L > 0) || pts_setup(in, nq, &p) || end_loads(&p, K11, KB) || strains_at(in, L, xi * L, E, G2)) {
+  if (!(L > 0) || pts_setup(in, nq, &p) || end_loads(&p, K11, KB) || strains_at(in, L, xi * L, -1, E, G2)) {
     for (int i = 0; i < 8; i++) out[i] = NAN;
     return;
   }
@@ -530,11 +492,11 @@ void ab_beam_elem_timoshenko_interp(const ab_beam_elem_in *in, const double *q, 
   }
   { /* DOFs are shear-centre values: the reference axis lies at -e_sc c from it; values and slopes moved there
        (d/dx of e_sc sin(theta) phi with e_sc, theta linear in the element and phi' = tau) */
-    ab_beam_sec sec;
-    section_at(in, xi, &sec);
-    if (in->s0.e_sc != 0 || in->s1.e_sc != 0) {
-      double phi = out[AB_BEAM_PHI], dphi = 0, de = (in->s1.e_sc - in->s0.e_sc) / L;
-      double dth = (in->s1.theta - in->s0.theta) / L, sn = sin(sec.theta), cs = cos(sec.theta);
+    ab_beam_sec sec, dsec;
+    ab_beam_elem_section(in, xi, -1, &sec, &dsec);
+    if (sec.e_sc != 0 || dsec.e_sc != 0) {
+      double phi = out[AB_BEAM_PHI], dphi = 0, de = dsec.e_sc;
+      double dth = dsec.theta, sn = sin(sec.theta), cs = cos(sec.theta);
       for (int j = 0; j < ND; j++) {
         double v = 0;
         for (int k = 0; k < 6; k++) v += E[3 * 6 + k] * KB[k * ND + j];
