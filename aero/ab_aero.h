@@ -86,7 +86,8 @@ ab_status ab_aero_blend_eval(ab_ctx *ctx, const ab_aero_blend *b, double alpha, 
                              ab_aero_coeffs *out);
 
 /* Airfoil set of a model's aero block: one airfoil per `aero.airfoils` entry (its C81 table read with
- * ab_input_c81_read), or the single analytic airfoil of `aero.linear`. Each section station names an
+ * ab_input_c81_read, or the in-memory table aero.tables[i] when given: no file is read, the table must outlive
+ * the set), or the single analytic airfoil of `aero.linear`. Each section station names an
  * airfoil; an unknown name is AB_E_INPUT at that row of the sections table. */
 typedef struct ab_aero_airfoil_set ab_aero_airfoil_set;
 ab_status ab_aero_airfoil_set_create(ab_ctx *ctx, const ab_input_model *model, ab_aero_airfoil_set **set);

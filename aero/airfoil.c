@@ -377,15 +377,18 @@ static ab_status set_tables(ab_ctx *ctx, const ab_input_model *model, ab_aero_ai
   AB_ALLOC(s->tables, s->n);
   for (int i = 0; i < s->n; i++) {
     const ab_input_airfoil_ref *ref = &ae->airfoils[i];
-    st = ab_input_c81_read(ctx, ref->path, &s->tables[i]);
-    if (st != AB_OK) {
-      (void)AB_ERR_AT(ctx, st, ref->loc, "airfoil \"%s\": its C81 table %s could not be read (see above)", ref->name,
-                      ref->path);
-      goto cleanup;
+    const ab_input_c81 *mem = ae->tables ? ae->tables[i] : NULL; /* in-memory table (borrowed) */
+    if (!mem) {
+      st = ab_input_c81_read(ctx, ref->path, &s->tables[i]);
+      if (st != AB_OK) {
+        (void)AB_ERR_AT(ctx, st, ref->loc, "airfoil \"%s\": its C81 table %s could not be read (see above)", ref->name,
+                        ref->path);
+        goto cleanup;
+      }
     }
-    AB_TRY(ab_aero_airfoil_create_c81(ctx, s->tables[i], &s->foils[i]));
+    AB_TRY(ab_aero_airfoil_create_c81(ctx, mem ? mem : s->tables[i], &s->foils[i]));
     snprintf(s->foils[i]->name, sizeof s->foils[i]->name, "%s", ref->name);
-    warn_coverage(ctx, ref, s->tables[i]);
+    warn_coverage(ctx, ref, mem ? mem : s->tables[i]);
   }
   {
     int bad = 0;

@@ -36,8 +36,9 @@ extern "C" {
 #define AB_COUPLING_MAX_INFLOW 64
 
 /* Time integrators: classical RK4 (4 evaluations per step), or the fourth-order Adams-Bashforth-Moulton
- * predictor-corrector in PECE mode (2 evaluations per step, RK4 starter; its history restarts after any change
- * of state, controls, flight condition or hub motion). */
+ * predictor-corrector in PECE mode (2 evaluations per step, RK4 starter). Its history restarts after a change of
+ * state (state_set, init), of the system (set_H, set_omega, set_aero) or on ab_coupling_rotor_restart; what a
+ * change of a sampled input (set_controls, set_hub, set_flight) does is ab_coupling_opts.input_history. */
 /* AB_COUPLING_AUTO: ABM4 when every kept mode, with its diagonal damping ratio, lies inside the ABM4-PECE
  * stability region at the step (h (-zeta omega +- i omega) gives all roots of the characteristic quartic inside
  * the unit circle), RK4 otherwise (undamped or too-high modes: ABM4 amplifies undamped oscillations slightly). */
@@ -50,6 +51,20 @@ typedef enum ab_coupling_integrator {
 const char *ab_coupling_integrator_name(ab_coupling_integrator i);
 ab_status ab_coupling_integrator_parse(ab_ctx *ctx, const char *name, ab_coupling_integrator *i);
 
+/* The ABM4 history at a change of a sampled input (set_controls, set_hub, set_flight), coupling/README.md
+ * "Inputs and the multistep history" for the measured errors:
+ *   KEEP     (default) the history continues: the input is a zero-order-hold sample, as in a flight simulator
+ *            that sets its inputs every frame; 2 evaluations per step. Call ab_coupling_rotor_restart at a real
+ *            discontinuity (a step input) to restart it with one RK4 step.
+ *   REFRESH  the history continues, its newest derivative re-evaluated at the new input before the next step
+ *            (one more evaluation, none when get() ran after the set_*).
+ *   RESTART  every change restarts the history (an RK4 step, 4 evaluations): the behaviour before this option. */
+typedef enum ab_coupling_input_history {
+  AB_COUPLING_INPUT_KEEP = 0,
+  AB_COUPLING_INPUT_REFRESH = 1,
+  AB_COUPLING_INPUT_RESTART = 2
+} ab_coupling_input_history;
+
 typedef struct ab_coupling_opts {
   double dpsi;         /* rad azimuth step; <= 0: model simulation.dpsi (default 2 deg) */
   double H;            /* stiffness factor at use (K = H Ke~ + Omega^2 Komega~); <= 0: the reduced model's H_ref */
@@ -61,6 +76,7 @@ typedef struct ab_coupling_opts {
                           stations once (verified against the inflow interface at create; falls back to it when
                           they disagree); 0: every station calls the inflow interface */
   ab_coupling_integrator integrator; /* default AB_COUPLING_RK4 */
+  ab_coupling_input_history input_history; /* default AB_COUPLING_INPUT_KEEP */
 } ab_coupling_opts;
 void ab_coupling_opts_default(ab_coupling_opts *opts);
 
@@ -113,6 +129,15 @@ void ab_coupling_rotor_set_flight(ab_coupling_rotor *rotor, double mu, double la
 void ab_coupling_rotor_set_hub(ab_coupling_rotor *rotor, const ab_coupling_hub *hub);
 /* Stiffness factor at use (H > 0). */
 void ab_coupling_rotor_set_H(ab_coupling_rotor *rotor, double H);
+/* Rotor speed Omega (rad/s, > 0, finite; AB_E_USAGE otherwise): everything ab_coupling_rotor_create derives from
+ * Omega is rebuilt: time step dt = dpsi / Omega, K~ = H Ke~ + Omega^2 Komega~ and C~ + Omega G~, the load
+ * normalisation rho A (Omega R)^2, the automatic integrator choice; the multistep history restarts. The inflow time
+ * scale (d/dt = Omega d/d(Omega t)) and the section velocities follow Omega at every evaluation. The modal damping
+ * C~ is kept. No allocation. */
+ab_status ab_coupling_rotor_set_omega(ab_ctx *ctx, ab_coupling_rotor *rotor, double omega);
+/* Restart the multistep history (next step RK4): call it at a real discontinuity of an input with
+ * input_history KEEP or REFRESH. No effect on RK4. */
+void ab_coupling_rotor_restart(ab_coupling_rotor *rotor);
 
 /* Start at azimuth psi0 (rad), time 0, blades at rest (q = q' = 0). inflow_from_momentum = 1: the
  * inflow states start at the momentum solution of the rigid rotor's thrust at the current controls;
@@ -121,7 +146,9 @@ ab_status ab_coupling_rotor_init(ab_ctx *ctx, ab_coupling_rotor *rotor, double p
 /* One azimuth step dpsi (RK4). AB_E_DIVERGED (with time, azimuth and blade) when a state becomes
  * non-finite or a tip deflection passes the bound; the state is then left at the last good step. */
 ab_status ab_coupling_rotor_step(ab_ctx *ctx, ab_coupling_rotor *rotor);
-/* Outputs at the current state (one load evaluation). */
+/* Outputs at the current state. The load evaluation of the accepted state is cached: after an ABM4 step (its
+ * final evaluation is at the accepted state) and after a previous get with no set_* / state_set since, get costs
+ * no evaluation; otherwise one (which a following RK4 step reuses as its first stage). */
 ab_status ab_coupling_rotor_get(ab_ctx *ctx, ab_coupling_rotor *rotor, ab_coupling_output *out);
 /* Hub loads (hub frame, about the rotor centre) summed directly in the non-rotating frame: every aero
  * station and mass point of every blade placed and loaded in hub coordinates (a check on the

@@ -32,15 +32,17 @@
  * RUNTIME. ab_coupling_runtime_load() reads an export (JSON or .mat, told apart by content) and rebuilds the
  * same coupling rotor objects `aeroblade simulate` integrates (ab_coupling_rotor of coupling/ab_coupling.h:
  * RK4 or ABM4 at a fixed azimuth step, blade-element aero at the stations, the exported inflow model), so a runtime
- * step is bit-for-bit the simulate step on the same data. While loading, the airfoil tables are written as C81
- * files into a private temporary directory (mkdtemp under $TMPDIR or /tmp) for the aero module's table reader
- * and removed before the load returns. After the load nothing allocates: set_*, step and get work in the
- * rotor's workspaces. Several runtimes may live in one process (no global state; one ab_ctx per thread; the
+ * step is bit-for-bit the simulate step on the same data. The airfoil tables go from the export to the aero
+ * module in memory (ab_input_c81_create): loading opens the export file and nothing else. After the load nothing
+ * allocates: set_*, step and get work in the rotor's workspaces.
+ * Per frame (coupling/README.md for the figures): set_* of sampled inputs keep the ABM4 history (input_history
+ * KEEP, as `aeroblade simulate`), so a simulator that sets its inputs every frame pays 2 load evaluations per
+ * step; get() after step reuses the step's final evaluation at the accepted state (no evaluation). Several runtimes may live in one process (no global state; one ab_ctx per thread; the
  * loader sets libmatio's log function to a silent one, and cJSON keeps its last parse-error position in a
  * library global: load from one thread at a time, step and get from any).
  * Units: SI; angles rad in this C API (the file's deg are converted at load). Hub frame: X aft (psi = 0 over
  * the tail), Y starboard, Z up; hub loads about the rotor centre.
- * Statuses: AB_E_IO (file cannot be opened / temporary files), AB_E_INPUT (not an export, truncated, corrupt,
+ * Statuses: AB_E_IO (file cannot be opened or read), AB_E_INPUT (not an export, truncated, corrupt,
  * wrong type or size of an item: the message names the file and the item), AB_E_NOMEM, AB_E_USAGE (bad
  * argument), AB_E_DIVERGED (step: the response diverged; the state stays at the last good step).
  */
@@ -90,6 +92,8 @@ typedef struct ab_coupling_runtime_opts {
   double diverge_tip;                /* divergence bound on |tip flap|, |tip lag| in rotor radii (default 1) */
   ab_coupling_integrator integrator; /* default AB_COUPLING_AUTO, as `aeroblade simulate` (ABM4 when all kept
                                         modes lie in its stability region at the step, else RK4) */
+  ab_coupling_input_history input_history; /* ABM4 history at set_controls / set_hub / set_flight (coupling/
+                                              ab_coupling.h; default AB_COUPLING_INPUT_KEEP, as simulate) */
 } ab_coupling_runtime_opts;
 void ab_coupling_runtime_opts_default(ab_coupling_runtime_opts *opts);
 
@@ -102,26 +106,32 @@ void ab_coupling_runtime_destroy(ab_coupling_runtime **rt);
 
 /* Rotor speed Omega (rad/s, > 0): K~ = H Ke~ + Omega^2 Komega~ and C~ + Omega G~ rebuilt, time step
  * dt = dpsi / Omega, load normalisation and inflow time scale updated, the automatic integrator choice redone
- * and the multistep history restarted. The modal damping C~ stays the
+ * and the multistep history restarted (ab_coupling_rotor_set_omega). The modal damping C~ stays the
  * export's (diag(2 zeta omega) at omega_ref). AB_E_USAGE for Omega <= 0 or not finite. No allocation. */
 ab_status ab_coupling_runtime_set_omega(ab_ctx *ctx, ab_coupling_runtime *rt, double omega);
 /* Stiffness factor at use (H > 0). AB_E_USAGE otherwise. */
 ab_status ab_coupling_runtime_set_H(ab_ctx *ctx, ab_coupling_runtime *rt, double H);
-/* Controls at the blade root (rad): theta = collective + cyclic_c cos psi + cyclic_s sin psi.
- * Like every set_* call this restarts the ABM4 history (one RK4 starter step): call it when an input changes. */
+/* Controls at the blade root (rad): theta = collective + cyclic_c cos psi + cyclic_s sin psi, held until the next
+ * call (zero-order hold). set_controls, set_flight and set_hub may be called every frame: with the default
+ * input_history KEEP the ABM4 history continues (no extra cost); call ab_coupling_runtime_restart after a real
+ * discontinuity (a step input) for a one-step RK4 restart. */
 void ab_coupling_runtime_set_controls(ab_coupling_runtime *rt, const ab_coupling_controls *c);
 void ab_coupling_runtime_get_controls(const ab_coupling_runtime *rt, ab_coupling_controls *c);
 /* Advance ratio and free-stream inflow ratio through the disk (+ down, on Omega R). */
 void ab_coupling_runtime_set_flight(ab_coupling_runtime *rt, double mu, double lambda_free);
 /* Hub motion in the hub frame (rates rad/s, rate_dot rad/s^2, vel m/s, acc m/s^2); NULL = none. */
 void ab_coupling_runtime_set_hub(ab_coupling_runtime *rt, const ab_coupling_hub *hub);
+/* Restart the ABM4 history (the next step is an RK4 step, 4 evaluations): after a step change of an input. */
+void ab_coupling_runtime_restart(ab_coupling_runtime *rt);
 /* Restart at azimuth psi0 (rad), blades at rest, inflow at the momentum solution (1) or zero (0). */
 ab_status ab_coupling_runtime_reset(ab_ctx *ctx, ab_coupling_runtime *rt, double psi0, int inflow_from_momentum);
 /* One azimuth step dpsi (time dt = dpsi / Omega) with the rotor's integrator. AB_E_DIVERGED as
  * ab_coupling_rotor_step. */
 ab_status ab_coupling_runtime_step(ab_ctx *ctx, ab_coupling_runtime *rt);
 /* Outputs at the current state: hub_fixed[6] = hub forces (N) and moments (N m) in the hub frame about the
- * rotor centre, root loads, tip deflections, CT, CQ, inflow states (ab_coupling_output). */
+ * rotor centre, root loads, tip deflections, CT, CQ, inflow states (ab_coupling_output). Reuses the load
+ * evaluation of the accepted state (the ABM4 step's last one, or a previous get) unless a set_* or state_set
+ * came since; otherwise one evaluation, which a following RK4 step reuses. */
 ab_status ab_coupling_runtime_get(ab_ctx *ctx, ab_coupling_runtime *rt, ab_coupling_output *out);
 /* Blade states y = [q_0, q'_0, ..., q_{Nb-1}, q'_{Nb-1}, inflow] (n_state entries; q in the mass-normalised
  * modal coordinates of the export). */

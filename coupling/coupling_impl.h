@@ -49,9 +49,14 @@ struct ab_coupling_rotor {
   ab_coupling_hub hub;
   int has_hub, aero_on;
   double time, psi;
+  /* evaluation cache: 1 when the workspace of the last ab_coupling_rhs (section loads, positions, qdd, ct_aero,
+   * cmx_aero, cmy_aero) and k1 = dy/dt hold the evaluation at the current (psi, y) with the current inputs;
+   * cleared by every rhs call, set_*, state_set, init and a history reset */
+  int eval_ok;
+  int hstale; /* AB_COUPLING_INPUT_REFRESH: an input changed since the newest history entry was evaluated */
 };
 
-/* Forget the multistep history (after any change of state, controls, flight or hub motion). */
+/* Forget the multistep history and the evaluation cache (after a change of state; ab_coupling_rotor_restart). */
 void ab_coupling_rotor_history_reset(ab_coupling_rotor *r);
 /* dy/dt at blade-0 azimuth psi (rad) and state y (stores the section loads of this evaluation). */
 ab_status ab_coupling_rhs(ab_ctx *ctx, ab_coupling_rotor *r, double psi, const double *y, double *dydt);

@@ -24,6 +24,7 @@ void ab_coupling_opts_default(ab_coupling_opts *o) {
   o->lambda_fixed = 0.0;
   o->inflow_cache = 1;
   o->integrator = AB_COUPLING_RK4;
+  o->input_history = AB_COUPLING_INPUT_KEEP;
 }
 
 void ab_coupling_rotor_destroy(ab_coupling_rotor **rotor) {
@@ -397,15 +398,24 @@ cleanup:
   return st;
 }
 
+/* A sampled input changed: the evaluation cache is stale; the ABM4 history as opts.input_history says. */
+static void input_changed(ab_coupling_rotor *r) {
+  r->eval_ok = 0;
+  if (r->opts.input_history == AB_COUPLING_INPUT_RESTART)
+    ab_coupling_rotor_history_reset(r);
+  else if (r->opts.input_history == AB_COUPLING_INPUT_REFRESH)
+    r->hstale = 1;
+}
+
 void ab_coupling_rotor_set_controls(ab_coupling_rotor *r, const ab_coupling_controls *c) {
   r->ctrl = *c;
-  ab_coupling_rotor_history_reset(r);
+  input_changed(r);
 }
 void ab_coupling_rotor_get_controls(const ab_coupling_rotor *r, ab_coupling_controls *c) { *c = r->ctrl; }
 void ab_coupling_rotor_set_flight(ab_coupling_rotor *r, double mu, double lambda_free) {
   r->mu = mu;
   r->lambda_free = lambda_free;
-  ab_coupling_rotor_history_reset(r);
+  input_changed(r);
 }
 void ab_coupling_rotor_set_hub(ab_coupling_rotor *r, const ab_coupling_hub *hub) {
   if (hub) {
@@ -415,7 +425,7 @@ void ab_coupling_rotor_set_hub(ab_coupling_rotor *r, const ab_coupling_hub *hub)
     memset(&r->hub, 0, sizeof r->hub);
     r->has_hub = 0;
   }
-  ab_coupling_rotor_history_reset(r);
+  input_changed(r);
 }
 void ab_coupling_rotor_set_H(ab_coupling_rotor *r, double H) {
   if (H > 0.0) {
@@ -425,6 +435,21 @@ void ab_coupling_rotor_set_H(ab_coupling_rotor *r, double H) {
   }
   ab_coupling_rotor_history_reset(r);
 }
+ab_status ab_coupling_rotor_set_omega(ab_ctx *ctx, ab_coupling_rotor *r, double omega) {
+  ab_status st = AB_OK;
+  AB_CHECK(r && isfinite(omega) && omega > 0.0, AB_E_USAGE, "rotor speed must be > 0 rad/s (got %g)", omega);
+  /* what ab_coupling_rotor_create derives from Omega */
+  r->Omega = omega;
+  r->opts.omega = omega;
+  r->dt = r->dpsi / omega;
+  r->norm_T = r->rho * r->area * (omega * r->R) * (omega * r->R);
+  update_matrices(r);
+  r->integ = choose_integrator(r);
+  ab_coupling_rotor_history_reset(r);
+cleanup:
+  return st;
+}
+void ab_coupling_rotor_restart(ab_coupling_rotor *r) { ab_coupling_rotor_history_reset(r); }
 void ab_coupling_rotor_set_aero(ab_coupling_rotor *r, int aero_on) {
   r->aero_on = aero_on;
   ab_coupling_rotor_history_reset(r);
@@ -466,6 +491,7 @@ ab_status ab_coupling_rhs(ab_ctx *ctx, ab_coupling_rotor *r, double psi, const d
   ab_status st = AB_OK;
   const int n = r->n, ns = r->ns, nb = r->nb;
   const ab_modal_reduced *red = r->red;
+  r->eval_ok = 0; /* this evaluation overwrites the workspace the cache refers to */
   for (int i = 0; i < r->ny; i++)
     AB_CHECK(isfinite(y[i]), AB_E_DIVERGED,
              "aeroelastic response diverged at t = %.6g s (psi = %.6g deg): non-finite state on blade %d", r->time,
@@ -705,6 +731,19 @@ static ab_status uniform_update(ab_ctx *ctx, ab_coupling_rotor *r, double *y) {
 void ab_coupling_rotor_history_reset(ab_coupling_rotor *r) {
   r->nh = 0;
   r->hcur = 0;
+  r->hstale = 0;
+  r->eval_ok = 0;
+}
+
+/* dy/dt at the current state into k1 (with the section loads in the workspace), from the cache when valid. */
+static ab_status eval_current(ab_ctx *ctx, ab_coupling_rotor *r) {
+  ab_status st = AB_OK;
+  if (!r->eval_ok) {
+    AB_TRY(ab_coupling_rhs(ctx, r, r->psi, r->y, r->k1));
+    r->eval_ok = 1;
+  }
+cleanup:
+  return st;
 }
 
 /* push f into the derivative history ring (slot 0 newest) */
@@ -722,9 +761,15 @@ ab_status ab_coupling_rotor_step(ab_ctx *ctx, ab_coupling_rotor *r) {
   const double h = r->dt, psi = r->psi, dp = r->dpsi;
   double *y = r->y, *yt = r->yt;
   const int abm = r->integ == AB_COUPLING_ABM4;
+  if (abm && r->hstale && r->hcur) {
+    /* input_history REFRESH: the newest derivative again at the new inputs (free after a get) */
+    AB_TRY(eval_current(ctx, r));
+    memcpy(r->fh[0], r->k1, (size_t)ny * sizeof *r->k1);
+  }
+  r->hstale = 0;
   if (abm && r->nh >= 3 && !r->hcur) {
     /* history of the three previous states complete: add the derivative at the current one */
-    AB_TRY(ab_coupling_rhs(ctx, r, psi, y, r->k1));
+    AB_TRY(eval_current(ctx, r));
     hist_push(r, r->k1);
     r->hcur = 1;
   }
@@ -739,9 +784,13 @@ ab_status ab_coupling_rotor_step(ab_ctx *ctx, ab_coupling_rotor *r) {
     AB_TRY(ab_coupling_rhs(ctx, r, psi + dp, yt, r->k1));
     memcpy(y, yt, (size_t)ny * sizeof *y);
     hist_push(r, r->k1);
+    r->psi += dp;
+    r->time += h;
+    r->eval_ok = 1; /* the final evaluation is at the accepted state: get() reuses it */
   } else {
-    /* classical fourth-order Runge-Kutta (also the starter of ABM4) */
-    AB_TRY(ab_coupling_rhs(ctx, r, psi, y, r->k1));
+    /* classical fourth-order Runge-Kutta (also the starter of ABM4); the first stage from the cache when a get()
+     * evaluated the current state */
+    AB_TRY(eval_current(ctx, r));
     for (int i = 0; i < ny; i++) yt[i] = y[i] + 0.5 * h * r->k1[i];
     AB_TRY(ab_coupling_rhs(ctx, r, psi + 0.5 * dp, yt, r->k2));
     for (int i = 0; i < ny; i++) yt[i] = y[i] + 0.5 * h * r->k2[i];
@@ -757,9 +806,10 @@ ab_status ab_coupling_rotor_step(ab_ctx *ctx, ab_coupling_rotor *r) {
     memcpy(y, yt, (size_t)ny * sizeof *y);
     /* from the loads of the last stage (at psi + dpsi) */
     AB_TRY(uniform_update(ctx, r, y));
+    r->psi += dp;
+    r->time += h;
+    r->eval_ok = 0;
   }
-  r->psi += dp;
-  r->time += h;
 cleanup:
   return st;
 }
@@ -851,7 +901,7 @@ static void root_loads(const ab_coupling_rotor *r, int b, double psib, double ou
 ab_status ab_coupling_rotor_get(ab_ctx *ctx, ab_coupling_rotor *r, ab_coupling_output *out) {
   ab_status st = AB_OK;
   const int n = r->n;
-  AB_TRY(ab_coupling_rhs(ctx, r, r->psi, r->y, r->k1));
+  AB_TRY(eval_current(ctx, r));
   memset(out, 0, sizeof *out);
   out->time = r->time;
   out->psi = r->psi;
@@ -914,7 +964,7 @@ ab_status ab_coupling_rotor_hub_direct(ab_ctx *ctx, ab_coupling_rotor *r, double
   ab_status st = AB_OK;
   const ab_modal_reduced *red = r->red;
   const int n = r->n;
-  AB_TRY(ab_coupling_rhs(ctx, r, r->psi, r->y, r->k1));
+  AB_TRY(eval_current(ctx, r));
   for (int d = 0; d < 6; d++) hub[d] = 0.0;
   for (int b = 0; b < r->nb; b++) {
     const double psib = r->psi + 2.0 * AB_PI * b / r->nb;

@@ -9,7 +9,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 #include "coupling/coupling_impl.h"
 #include "coupling/export_impl.h"
@@ -18,12 +17,15 @@ struct ab_coupling_runtime {
   ab_input_model *model;
   ab_modal_reduced *red;
   ab_coupling_rotor *rot;
+  int n_tables;
+  ab_input_c81 **tables; /* the export's airfoil tables (model->aero.tables borrows them) */
 };
 
 void ab_coupling_runtime_opts_default(ab_coupling_runtime_opts *o) {
   o->dpsi = 0.0;
   o->diverge_tip = 1.0;
   o->integrator = AB_COUPLING_AUTO;
+  o->input_history = AB_COUPLING_INPUT_KEEP;
 }
 
 void ab_coupling_runtime_destroy(ab_coupling_runtime **rt) {
@@ -31,81 +33,52 @@ void ab_coupling_runtime_destroy(ab_coupling_runtime **rt) {
   ab_coupling_rotor_destroy(&(*rt)->rot);
   ab_modal_reduced_destroy(&(*rt)->red);
   ab_input_model_destroy(&(*rt)->model);
+  for (int i = 0; i < (*rt)->n_tables; i++) ab_input_c81_destroy(&(*rt)->tables[i]);
+  ab_free((*rt)->tables);
   ab_free(*rt);
   *rt = NULL;
 }
 
-/* ---- C81 files for the aero module's table reader ------------------------------------------------- */
-/* v in a 7-column field (F7.0) with the fewest digits that give v back to rounding (2 ulp); *lossy = 1 when
- * no 7-character form does. */
-static void fmt7(double v, char out[8], int *lossy) {
-  char best[16] = "0";
-  int found = 0;
-  for (int p = 1; p <= 17 && !found; p++) {
+/* ---- airfoil tables in memory (ab_input_c81_create; no file) --------------------------------------- */
+/* The export lists angles in deg, written as alpha_rad / AB_DEG of the angles the C81 reader made from a file's
+ * decimal fields (deg * AB_DEG). The shortest decimal that gives the listed value back recovers that field, and
+ * deg * AB_DEG of it the reader's angle bit for bit (deg * AB_DEG of the listed value may differ by an ulp). */
+static double rad_as_read(double deg) {
+  for (int p = 1; p <= 17; p++) {
     char t[40];
-    snprintf(t, sizeof t, "%.*g", p, v);
-    char *s = t;
-    if (s[0] == '0' && s[1] == '.')
-      s++;
-    else if (s[0] == '-' && s[1] == '0' && s[2] == '.') {
-      s[1] = '-';
-      s++;
-    }
-    if (strlen(s) > 7) continue;
-    snprintf(best, sizeof best, "%s", s);
-    const double back = strtod(s, NULL);
-    if (back == v || fabs(back - v) <= 4.5e-16 * fabs(v)) found = 1;
+    snprintf(t, sizeof t, "%.*g", p, deg);
+    const double d = strtod(t, NULL);
+    if ((d * AB_DEG) / AB_DEG == deg) return d * AB_DEG;
   }
-  if (!found) *lossy = 1;
-  snprintf(out, 8, "%7s", best);
+  return deg * AB_DEG;
 }
 
-/* Values in rows of 9 after a 7-column lead (lead NULL: blank). */
-static int put_row(FILE *f, const char *lead, const double *v, int n, int *lossy) {
-  char b[8];
-  int k = 0, ok = 1;
-  do {
-    ok = ok && fprintf(f, "%7s", k == 0 && lead ? lead : "") >= 0;
-    for (int j = 0; j < 9 && k < n; j++, k++) {
-      fmt7(v[k], b, lossy);
-      ok = ok && fputs(b, f) >= 0;
-    }
-    ok = ok && fputc('\n', f) != EOF;
-  } while (k < n);
-  return ok;
-}
-
-static ab_status write_c81(ab_ctx *ctx, const ab_exp_airfoil *a, const char *path, const char *src) {
+static ab_status build_table(ab_ctx *ctx, const ab_exp_airfoil *a, const char *src, ab_input_c81 **out) {
   ab_status st = AB_OK;
-  FILE *f = NULL;
-  int lossy = 0, ok = 1;
-  for (int b = 0; b < 3; b++)
-    AB_CHECK(a->t[b].n_alpha <= 99 && a->t[b].n_mach <= 99, AB_E_INPUT,
-             "%s: airfoil \"%s\": %d angles and %d Mach numbers; the C81 layout holds at most 99 of each", src, a->name,
-             a->t[b].n_alpha, a->t[b].n_mach);
-  f = fopen(path, "w");
-  AB_CHECK(f, AB_E_IO, "runtime: cannot write the temporary airfoil table %s", path);
-  ok = fprintf(f, "%-30.30s%2d%2d%2d%2d%2d%2d\n", a->name, a->t[0].n_mach, a->t[0].n_alpha, a->t[1].n_mach,
-               a->t[1].n_alpha, a->t[2].n_mach, a->t[2].n_alpha) >= 0;
-  for (int b = 0; ok && b < 3; b++) {
-    const ab_exp_table *t = &a->t[b];
-    ok = put_row(f, NULL, t->mach, t->n_mach, &lossy);
-    for (int i = 0; ok && i < t->n_alpha; i++) {
-      char lead[8];
-      fmt7(t->alpha[i], lead, &lossy);
-      ok = put_row(f, lead, t->val + (size_t)i * (size_t)t->n_mach, t->n_mach, &lossy);
-    }
+  ab_input_c81_block b[3];
+  memset(b, 0, sizeof b);
+  for (int k = 0; k < 3; k++) {
+    const ab_exp_table *t = &a->t[k];
+    b[k].n_alpha = t->n_alpha;
+    b[k].n_mach = t->n_mach;
+    b[k].mach = t->mach;
+    b[k].val = t->val;
+    AB_ALLOC(b[k].alpha, t->n_alpha > 0 ? t->n_alpha : 1);
+    for (int i = 0; i < t->n_alpha; i++) b[k].alpha[i] = rad_as_read(t->alpha[i]);
   }
-  const int rc = fclose(f);
-  f = NULL;
-  AB_CHECK(ok && rc == 0, AB_E_IO, "runtime: write error on the temporary airfoil table %s", path);
-  if (lossy)
-    ab_warn_set(ctx, AB_SRCLOC_NONE,
-                "%s: airfoil \"%s\": some table values have no exact 7-character C81 form and were rounded", src,
-                a->name);
+  AB_TRY(ab_input_c81_create(ctx, src, a->name, b, out));
 cleanup:
-  if (f) fclose(f);
+  for (int k = 0; k < 3; k++) ab_free(b[k].alpha);
   return st;
+}
+
+/* directory part of path ("." without one) */
+static char *dir_of(ab_ctx *ctx, const char *path) {
+  const char *sl = strrchr(path, '/');
+  if (!sl) return ab_strdup(ctx, ".");
+  char *d = ab_strdup(ctx, path);
+  if (d) d[sl == path ? 1 : sl - path] = '\0';
+  return d;
 }
 
 /* ---- definition and reduced blade from the export ---------------------------------------------------- */
@@ -146,14 +119,15 @@ cleanup:
   return st;
 }
 
-static ab_status build_model(ab_ctx *ctx, const ab_exp *e, const char *path, const char *tmpdir, ab_input_model **out) {
+static ab_status build_model(ab_ctx *ctx, const ab_exp *e, const char *path, ab_coupling_runtime *rt,
+                             ab_input_model **out) {
   ab_status st = AB_OK;
   ab_input_model *m = NULL;
   const double *num = e->num;
   AB_ALLOC(m, 1);
   m->format = "export";
   m->path = ab_strdup(ctx, path);
-  m->dir = ab_strdup(ctx, tmpdir);
+  m->dir = dir_of(ctx, path);
   m->name = ab_strdup(ctx, e->str[EXS_MODEL]);
   AB_CHECK(m->path && m->dir && m->name, AB_E_NOMEM, "out of memory");
   const ab_srcloc here = {m->path, 0, 0};
@@ -208,15 +182,16 @@ static ab_status build_model(ab_ctx *ctx, const ab_exp *e, const char *path, con
     AB_CHECK(e->naf >= 1, AB_E_INPUT, "%s: the export has neither airfoil tables nor the linear airfoil model", path);
     AB_ALLOC(a->airfoils, e->naf);
     a->n_airfoils = e->naf;
+    AB_ALLOC(rt->tables, e->naf);
+    rt->n_tables = e->naf;
     for (int i = 0; i < e->naf; i++) {
-      char p[4200];
-      snprintf(p, sizeof p, "%s/af%d.c81", tmpdir, i);
       a->airfoils[i].name = ab_strdup(ctx, e->af[i].name);
-      a->airfoils[i].path = ab_strdup(ctx, p);
+      a->airfoils[i].path = ab_strdup(ctx, path); /* names the source: the table comes from memory */
       a->airfoils[i].loc = here;
       AB_CHECK(a->airfoils[i].name && a->airfoils[i].path, AB_E_NOMEM, "out of memory");
-      AB_TRY(write_c81(ctx, &e->af[i], p, path));
+      AB_TRY(build_table(ctx, &e->af[i], path, &rt->tables[i]));
     }
+    a->tables = (const struct ab_input_c81 *const *)rt->tables;
   }
   m->sections.loc = here;
   AB_TRY(build_sections(ctx, e, &m->sections));
@@ -273,8 +248,6 @@ ab_status ab_coupling_runtime_load(ab_ctx *ctx, const char *path, const ab_coupl
   ab_coupling_runtime *rt = NULL;
   ab_exp e;
   ab_coupling_runtime_opts o;
-  char tmpdir[4096];
-  int have_dir = 0, naf = 0;
   memset(&e, 0, sizeof e);
   AB_CHECK(path && out, AB_E_USAGE, "ab_coupling_runtime_load: NULL argument");
   *out = NULL;
@@ -283,17 +256,8 @@ ab_status ab_coupling_runtime_load(ab_ctx *ctx, const char *path, const ab_coupl
   else
     ab_coupling_runtime_opts_default(&o);
   AB_TRY(ab_exp_read(ctx, path, &e));
-  naf = e.num[EXM_LINEAR] != 0.0 ? 0 : e.naf;
-  {
-    const char *td = getenv("TMPDIR");
-    snprintf(tmpdir, sizeof tmpdir, "%s/aeroblade-rt-XXXXXX", td && *td ? td : "/tmp");
-    AB_CHECK(mkdtemp(tmpdir) != NULL, AB_E_IO,
-             "runtime: cannot create a temporary directory under %s for the airfoil tables (set TMPDIR)",
-             td && *td ? td : "/tmp");
-    have_dir = 1;
-  }
   AB_ALLOC(rt, 1);
-  AB_TRY(build_model(ctx, &e, path, tmpdir, &rt->model));
+  AB_TRY(build_model(ctx, &e, path, rt, &rt->model));
   AB_TRY(build_reduced(ctx, &e, &rt->red));
   {
     ab_coupling_opts co;
@@ -301,6 +265,7 @@ ab_status ab_coupling_runtime_load(ab_ctx *ctx, const char *path, const ab_coupl
     co.dpsi = o.dpsi;
     if (o.diverge_tip > 0.0) co.diverge_tip = o.diverge_tip;
     co.integrator = o.integrator;
+    co.input_history = o.input_history;
     AB_TRY(ab_coupling_rotor_create(ctx, rt->model, rt->red, &co, &rt->rot));
   }
   ab_coupling_rotor_set_flight(rt->rot, rt->model->operating.mu,
@@ -309,14 +274,6 @@ ab_status ab_coupling_runtime_load(ab_ctx *ctx, const char *path, const ab_coupl
   *out = rt;
   rt = NULL;
 cleanup:
-  if (have_dir) {
-    for (int i = 0; i < naf; i++) {
-      char p[4200];
-      snprintf(p, sizeof p, "%s/af%d.c81", tmpdir, i);
-      remove(p);
-    }
-    rmdir(tmpdir);
-  }
   ab_exp_clear(&e);
   ab_coupling_runtime_destroy(&rt);
   return st;
@@ -326,14 +283,7 @@ cleanup:
 ab_status ab_coupling_runtime_set_omega(ab_ctx *ctx, ab_coupling_runtime *rt, double omega) {
   ab_status st = AB_OK;
   AB_CHECK(rt && isfinite(omega) && omega > 0.0, AB_E_USAGE, "runtime: rotor speed must be > 0 rad/s (got %g)", omega);
-  ab_coupling_rotor *r = rt->rot;
-  /* the quantities ab_coupling_rotor_create derives from Omega (coupling/rotor.c); set_H then rebuilds
-   * K~ = H Ke~ + Omega^2 Komega~ and C~ + Omega G~ at the new Omega, redoes the automatic integrator choice and
-   * restarts the multistep history */
-  r->Omega = omega;
-  r->dt = r->dpsi / omega;
-  r->norm_T = r->rho * r->area * (omega * r->R) * (omega * r->R);
-  ab_coupling_rotor_set_H(r, r->H);
+  AB_TRY(ab_coupling_rotor_set_omega(ctx, rt->rot, omega));
 cleanup:
   return st;
 }
@@ -358,6 +308,7 @@ void ab_coupling_runtime_set_flight(ab_coupling_runtime *rt, double mu, double l
 void ab_coupling_runtime_set_hub(ab_coupling_runtime *rt, const ab_coupling_hub *hub) {
   ab_coupling_rotor_set_hub(rt->rot, hub);
 }
+void ab_coupling_runtime_restart(ab_coupling_runtime *rt) { ab_coupling_rotor_restart(rt->rot); }
 ab_status ab_coupling_runtime_reset(ab_ctx *ctx, ab_coupling_runtime *rt, double psi0, int inflow_from_momentum) {
   return ab_coupling_rotor_init(ctx, rt->rot, psi0, inflow_from_momentum);
 }

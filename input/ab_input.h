@@ -138,6 +138,10 @@ typedef struct ab_input_aero {
   int polynomials;      /* peters-he: radial shape functions in the zeroth harmonic (default 4) */
   double ground_height; /* hub height above ground / R; 0 = out of ground effect */
   ab_srcloc loc, inflow_loc;
+  /* in-memory airfoil tables (NULL: none): tables[i], when not NULL, is airfoils[i]'s table, used by the airfoil
+   * set instead of reading airfoils[i].path (which then only names the source). Borrowed (ab_input_c81_create;
+   * the owner frees them after the model and every object made from it); ab_input_model_destroy ignores them. */
+  const struct ab_input_c81 *const *tables;
 } ab_input_aero;
 
 typedef struct ab_input_operating {
@@ -253,6 +257,14 @@ ab_status ab_input_c81_read(ab_ctx *ctx, const char *path, ab_input_c81 **table)
 ab_status ab_input_c81_read_string(ab_ctx *ctx, const char *name, const char *text, size_t len,
                                    ab_input_c81 **table);
 void ab_input_c81_destroy(ab_input_c81 **table);
+/* An in-memory table from the numbers a C81 file holds (no file, no text): name (at most 30 characters) and the
+ * CL, CD, CM blocks (src[0..2]: n_mach >= 1 increasing Mach numbers, n_alpha >= 1 increasing angles in rad,
+ * n_alpha x n_mach finite values, row-major), all copied. `source` names the origin in messages and is kept as
+ * table->path (NULL: "<memory>"). No C81 layout limit applies (more than 99 angles or Mach numbers are fine).
+ * AB_E_INPUT (message names the source, table, block and entry) for an empty block, a non-finite or non-increasing
+ * Mach number or angle, a non-finite value or a long name; AB_E_USAGE for NULL arguments; AB_E_NOMEM. */
+ab_status ab_input_c81_create(ab_ctx *ctx, const char *source, const char *name, const ab_input_c81_block src[3],
+                              ab_input_c81 **table);
 
 #ifdef __cplusplus
 }

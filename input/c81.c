@@ -364,3 +364,57 @@ cleanup:
   ab_free(buf);
   return st;
 }
+
+/* ---- in-memory table ------------------------------------------------------------------------------ */
+static ab_status block_copy(ab_ctx *ctx, const char *src_name, const char *name, int b, const ab_input_c81_block *s,
+                            ab_input_c81_block *d) {
+  ab_status st = AB_OK;
+  const char *bn = block_names[b];
+  AB_CHECK(s->n_mach >= 1 && s->n_alpha >= 1 && s->mach && s->alpha && s->val, AB_E_INPUT,
+           "%s: airfoil table \"%s\": the %s block is empty (%d Mach numbers, %d angles of attack)", src_name, name, bn,
+           s->n_mach, s->n_alpha);
+  for (int j = 0; j < s->n_mach; j++)
+    AB_CHECK(isfinite(s->mach[j]) && (j == 0 || s->mach[j] > s->mach[j - 1]), AB_E_INPUT,
+             "%s: airfoil table \"%s\": %s Mach %d = %g: Mach numbers must be finite and increase", src_name, name, bn,
+             j + 1, s->mach[j]);
+  for (int i = 0; i < s->n_alpha; i++)
+    AB_CHECK(isfinite(s->alpha[i]) && (i == 0 || s->alpha[i] > s->alpha[i - 1]), AB_E_INPUT,
+             "%s: airfoil table \"%s\": %s alpha %d = %g deg: angles of attack must be finite and increase", src_name,
+             name, bn, i + 1, s->alpha[i] / AB_DEG);
+  const size_t nv = (size_t)s->n_alpha * (size_t)s->n_mach;
+  for (size_t k = 0; k < nv; k++)
+    AB_CHECK(isfinite(s->val[k]), AB_E_INPUT, "%s: airfoil table \"%s\": %s value at alpha %d, Mach %d is not finite",
+             src_name, name, bn, (int)(k / (size_t)s->n_mach) + 1, (int)(k % (size_t)s->n_mach) + 1);
+  d->n_mach = s->n_mach;
+  d->n_alpha = s->n_alpha;
+  AB_ALLOC(d->mach, s->n_mach);
+  AB_ALLOC(d->alpha, s->n_alpha);
+  AB_ALLOC(d->val, nv);
+  memcpy(d->mach, s->mach, (size_t)s->n_mach * sizeof *d->mach);
+  memcpy(d->alpha, s->alpha, (size_t)s->n_alpha * sizeof *d->alpha);
+  memcpy(d->val, s->val, nv * sizeof *d->val);
+cleanup:
+  return st;
+}
+
+ab_status ab_input_c81_create(ab_ctx *ctx, const char *source, const char *name, const ab_input_c81_block src[3],
+                              ab_input_c81 **table) {
+  ab_status st = AB_OK;
+  ab_input_c81 *t = NULL;
+  AB_CHECK(name && src && table, AB_E_USAGE, "ab_input_c81_create: NULL argument");
+  *table = NULL;
+  const char *sn = source ? source : "<memory>";
+  AB_CHECK(strlen(name) <= C81_NAME, AB_E_INPUT, "%s: airfoil table name \"%s\" is longer than %d characters", sn,
+           name, C81_NAME);
+  AB_ALLOC(t, 1);
+  snprintf(t->name, sizeof t->name, "%s", name);
+  t->path = ab_strdup(ctx, sn);
+  AB_CHECK(t->path, AB_E_NOMEM, "out of memory");
+  ab_input_c81_block *dst[3] = {&t->cl, &t->cd, &t->cm};
+  for (int b = 0; b < 3; b++) AB_TRY(block_copy(ctx, sn, name, b, &src[b], dst[b]));
+  *table = t;
+  t = NULL;
+cleanup:
+  ab_input_c81_destroy(&t);
+  return st;
+}

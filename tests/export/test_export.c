@@ -209,7 +209,7 @@ static void test_reproduces(ab_ctx *ctx, const ab_input_model *model) {
   cprev = trim;
   for (int s = 0; s <= nsteps && ok; s++) {
     inputs(s, spr, &trim, &c, &h);
-    /* inputs set when they change, as a simulator would (each set restarts the ABM4 history) */
+    /* inputs set when they change, as a simulator would (the ABM4 history continues: input_history KEEP) */
     if (memcmp(&c, &cprev, sizeof c) != 0) {
       ab_coupling_rotor_set_controls(ref.rot, &c);
       ab_coupling_runtime_set_controls(rj, &c);
@@ -592,7 +592,7 @@ static void test_validate(ab_ctx *ctx) {
       "meta.inflow = \"vortex\": expected uniform, peters-haquang or peters-he",
       "item 'M' (1, 1) is not a number",
       "is not the midpoint",
-      "the C81 layout holds at most 99 of each",
+      NULL, /* case 11: loads (see there) */
   };
   const int ncase = (int)(sizeof msg / sizeof msg[0]);
   for (int c = 0; c < ncase; c++) {
@@ -640,7 +640,8 @@ static void test_validate(ab_ctx *ctx) {
         e.arr[EXP_STATION_R][3] += 0.01;
         break;
       case 11: {
-        /* a 120-angle CL table: legal in the export, not in the C81 layout the aero reader takes */
+        /* a 120-angle CL table: legal in the export and, the tables going to aero in memory (ab_input_c81_create),
+         * no longer stopped by the 99-entry limit of the C81 file layout the loader used to write */
         double *a = ab_calloc(ctx, 120, sizeof *a), *v = ab_calloc(ctx, 120 * (size_t)cl->n_mach, sizeof *v);
         for (int i = 0; i < 120; i++) a[i] = -180.0 + 3.0 * i;
         ab_free(cl->alpha);
@@ -657,8 +658,13 @@ static void test_validate(ab_ctx *ctx) {
     ab_exp_clear(&e);
     ab_coupling_runtime *rt = NULL;
     if (st == AB_OK) st = ab_coupling_runtime_load(ctx, "edited.json", NULL, &rt);
-    AB_TEST_CHECK(st == AB_E_INPUT && rt == NULL && has_error(ctx, msg[c]),
-                  "content check %d: expected \"%s\", got %s \"%s\"", c, msg[c], ab_status_name(st), first_error(ctx));
+    if (msg[c])
+      AB_TEST_CHECK(st == AB_E_INPUT && rt == NULL && has_error(ctx, msg[c]),
+                    "content check %d: expected \"%s\", got %s \"%s\"", c, msg[c], ab_status_name(st),
+                    first_error(ctx));
+    else
+      AB_TEST_CHECK(st == AB_OK && rt && ab_coupling_runtime_step(ctx, rt) == AB_OK,
+                    "content check %d: a 120-angle CL table loads and steps: %s", c, first_error(ctx));
     ab_coupling_runtime_destroy(&rt);
   }
   ab_ctx_clear(ctx);
@@ -710,7 +716,9 @@ static void test_alloc_fail(ab_ctx *ctx) {
   AB_TEST_CHECK(ok && k > 10, "runtime load under %d injected allocation failures: AB_E_NOMEM each time", k - 1);
 }
 
-/* the loader's temporary C81 directory: none left behind, and a clear error when it cannot be made */
+/* the loader writes no temporary files: nothing in $TMPDIR after all the loads, and an unusable TMPDIR is no
+ * obstacle (the airfoil tables go to aero in memory; the strace check of tests/export/test_runtime.c shows that
+ * loading opens the export file only) */
 static int dir_entries(const char *dir) {
   char cmd[512];
   snprintf(cmd, sizeof cmd, "test -z \"$(ls -A '%s')\"", dir);
@@ -718,14 +726,13 @@ static int dir_entries(const char *dir) {
 }
 
 static void test_tmpdir(ab_ctx *ctx) {
-  AB_TEST_CHECK(dir_entries("rt_tmp") == 0, "no temporary airfoil directory left in $TMPDIR after all the loads");
+  AB_TEST_CHECK(dir_entries("rt_tmp") == 0, "nothing left in $TMPDIR after all the loads");
   setenv("TMPDIR", "no_such_tmp_dir", 1);
   ab_coupling_runtime *rt = NULL;
   ab_ctx_clear(ctx);
   const ab_status st = ab_coupling_runtime_load(ctx, "same.json", NULL, &rt);
-  AB_TEST_CHECK(
-      st == AB_E_IO && rt == NULL && has_error(ctx, "cannot create a temporary directory under no_such_tmp_dir"),
-      "unusable TMPDIR: %s \"%s\"", ab_status_name(st), first_error(ctx));
+  AB_TEST_CHECK(st == AB_OK && rt != NULL, "unusable TMPDIR: the load needs none: %s \"%s\"", ab_status_name(st),
+                first_error(ctx));
   ab_coupling_runtime_destroy(&rt);
   ab_ctx_clear(ctx);
   setenv("TMPDIR", "rt_tmp", 1);
