@@ -1280,6 +1280,66 @@ static void no_output(struct fy_diag *diag, void *user, const char *buf, size_t 
   (void)len;
 }
 
+/* libfyaml 0.7.12 formats some scalars wrongly, found by fuzzing: its atom iterator re-reads the second quote of a
+ * '' escape (so two escapes in a row give three quotes), adds line breaks around lines holding only '' and counts
+ * some CR line breaks twice, while its scanner's length of the same text is right. fy_node_get_scalar then returns
+ * the first <scanner length> bytes of the wrong text, and when the text does not fit its buffer,
+ * fy_atom_format_text returns without fy_atom_iter_finish and leaks the iterator's chunk array (512 bytes). So
+ * before anything reads a scalar, its text is run through a token iterator (which is always finished) and compared
+ * in length with the scanner's; a scalar where they differ is refused here and never read. Returns 1 when it differs. */
+static int misread(struct fy_node *n) {
+  struct fy_token *t = fy_node_get_scalar_token(n);
+  struct fy_token_iter *it;
+  const struct fy_iter_chunk *ic = NULL;
+  size_t want, got = 0;
+  int err = 0;
+  if (!t) return 0;
+  want = fy_token_get_text_length(t);
+  it = fy_token_iter_create(t);
+  if (!it) return 0; /* out of memory inside libfyaml: not checked (the read goes on as before) */
+  while ((ic = fy_token_iter_chunk_next(it, ic, &err)) != NULL) got += ic->len;
+  fy_token_iter_destroy(it);
+  return err != 0 || got != want;
+}
+
+/* Check every scalar of the document (keys and values) for misread(); report each one. Nesting deeper than any
+ * model block (64 levels) is not walked: the reader never looks that deep. Returns the number reported. */
+static int check_texts(rd *r, struct fy_node *n, int depth) {
+  void *it = NULL;
+  int bad = 0;
+  if (!n || depth > 64) return 0;
+  switch (fy_node_get_type(n)) {
+    case FYNT_SCALAR:
+      if (misread(n)) {
+        enum fy_node_style sty = fy_node_get_style(n);
+        ab_input_diag_add(&r->d, node_loc(r, n, (ab_srcloc){r->file, 1, 1}),
+                          "the YAML library (libfyaml 0.7.12) misreads this %s (two '' escapes in a row, a line "
+                          "holding only '', or CR line breaks inside it), expected the value on one line, e.g. in "
+                          "double quotes",
+                          sty == FYNS_SINGLE_QUOTED   ? "single-quoted scalar"
+                          : sty == FYNS_DOUBLE_QUOTED ? "double-quoted scalar"
+                          : sty == FYNS_LITERAL || sty == FYNS_FOLDED ? "block scalar"
+                                                                      : "scalar");
+        return 1;
+      }
+      return 0;
+    case FYNT_SEQUENCE: {
+      struct fy_node *c;
+      while ((c = fy_node_sequence_iterate(n, &it)) != NULL) bad += check_texts(r, c, depth + 1);
+      return bad;
+    }
+    case FYNT_MAPPING: {
+      struct fy_node_pair *p;
+      while ((p = fy_node_mapping_iterate(n, &it)) != NULL) {
+        bad += check_texts(r, fy_node_pair_key(p), depth + 1);
+        bad += check_texts(r, fy_node_pair_value(p), depth + 1);
+      }
+      return bad;
+    }
+  }
+  return 0;
+}
+
 /* Parse text with libfyaml and walk the document into r->m. Input problems go to r->d; the status is
  * AB_OK unless an allocation or libfyaml itself failed. */
 static ab_status parse_text(rd *r, const char *text, size_t len) {
@@ -1308,7 +1368,7 @@ static ab_status parse_text(rd *r, const char *text, size_t len) {
   AB_CHECK(fyp && fy_parser_set_string(fyp, text, len) == 0, AB_E_LIBRARY, "libfyaml: cannot create a parser");
   fyd = fy_parse_load_document(fyp);
   if (fyd) {
-    AB_TRY(parse_model(r, fy_document_root(fyd)));
+    if (!check_texts(r, fy_document_root(fyd), 0)) AB_TRY(parse_model(r, fy_document_root(fyd)));
     more = fy_parse_load_document(fyp); /* a model file holds one document */
     if (more)
       ab_input_diag_add(&r->d, node_loc(r, fy_document_root(more), (ab_srcloc){r->file, 1, 1}),
