@@ -143,6 +143,14 @@ ab_status ab_modal_gyro_create(ab_ctx *ctx, const ab_fem_matrix *M, const ab_fem
   g->ncv = g->opts.ncv > 0 ? g->opts.ncv : 2 * g->nev + 1;
   if (g->ncv < 30) g->ncv = 30;
   if (g->ncv > 2 * n) g->ncv = 2 * n;
+  /* dnaupd needs nev + 2 <= ncv <= N (N = 2 n, ARPACK dnaupd.f: "NCV-NEV >= 2 and less than or equal to N"); it
+   * would stop with info -3 only at the first solve */
+  AB_CHECK(g->ncv >= g->nev + 2, AB_E_USAGE,
+           "ncv = %d is too small for %d gyroscopic modes: ARPACK (dnaupd) is asked for nev = 2 n_modes + 2 = %d "
+           "eigenvalues of the first-order system and needs nev + 2 .. 2 n (%d .. %d) Arnoldi vectors%s: raise ncv, "
+           "or set it to 0 for the automatic choice",
+           g->opts.ncv, g->opts.n_modes, g->nev, g->nev + 2, 2 * n,
+           g->opts.ncv < 30 ? " (values below 30 are raised to 30)" : "");
   lworkl = 3 * g->ncv * g->ncv + 6 * g->ncv;
   AB_ALLOC(g->resid, 2 * n);
   AB_ALLOC(g->v, (size_t)2 * n * g->ncv);

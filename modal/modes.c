@@ -292,9 +292,12 @@ ab_status ab_modal_sym_create(ab_ctx *ctx, const ab_fem_matrix *M, const ab_fem_
       if (ncv < 20) ncv = 20;
       if (ncv > n) ncv = n;
     }
+    /* dsaupd needs nev < ncv <= n (ARPACK dsaupd.f) */
     AB_CHECK(ncv > p->nev && ncv <= n, AB_E_USAGE,
-             "ARPACK needs n_modes < ncv <= n (got n_modes %d, ncv %d, n %d): raise ncv or lower the number of modes",
-             p->nev, ncv, n);
+             "ncv = %d is too %s for %d modes: ARPACK (dsaupd) needs n_modes < ncv <= n, i.e. %d .. %d Lanczos vectors "
+             "here: %s, or set ncv to 0 for the automatic choice",
+             ncv, ncv <= p->nev ? "small" : "large", p->nev, p->nev + 1, n,
+             ncv <= p->nev ? "raise ncv or lower the number of modes" : "lower ncv");
     p->ncv = ncv;
     p->lworkl = ncv * (ncv + 8);
     AB_ALLOC(p->resid, n);

@@ -144,6 +144,45 @@ int main(void) {
     ab_modal_result_destroy(&small);
     ab_ctx_clear(ctx);
   }
+  /* errors: an explicit ncv below what dnaupd needs (ncv >= nev + 2, ARPACK dnaupd.f; nev = 2 n_modes + 2 = 34 for
+   * 16 modes) is refused at create with the range, not left to fail with "info -3" at the solve; ncv = nev + 2 = 36,
+   * the boundary, is accepted and its solve gives the closed-form frequencies of part 1 */
+  {
+    ab_modal_gyro *gn = NULL;
+    ab_modal_result *rn = NULL;
+    ab_modal_opts on;
+    char buf[512];
+    ab_modal_opts_default(&on);
+    on.n_modes = 16;
+    on.ncv = 35;
+    ab_ctx_clear(ctx);
+    AB_TEST_CHECK(ab_modal_gyro_create(ctx, M, Ke, Kw, G, NULL, &on, &gn) == AB_E_USAGE && gn == NULL,
+                  "ncv = nev + 1 refused");
+    buf[0] = '\0';
+    if (ab_ctx_error_count(ctx) > 0) ab_err_format(ab_ctx_error_get(ctx, ab_ctx_error_count(ctx) - 1), buf, sizeof buf);
+    AB_TEST_CHECK(strcmp(buf, "aeroblade: error: ncv = 35 is too small for 16 gyroscopic modes: ARPACK (dnaupd) is asked for nev = "
+                              "2 n_modes + 2 = 34 eigenvalues of the first-order system and needs nev + 2 .. 2 n (36 .. 200) "
+                              "Arnoldi vectors: raise ncv, or set it to 0 for the automatic choice") == 0,
+                  "ncv message: %s", buf);
+    on.ncv = 20; /* raised to 30, still < 36: the message says so */
+    ab_ctx_clear(ctx);
+    AB_TEST_CHECK(ab_modal_gyro_create(ctx, M, Ke, Kw, G, NULL, &on, &gn) == AB_E_USAGE && gn == NULL, "ncv = 20 refused");
+    buf[0] = '\0';
+    if (ab_ctx_error_count(ctx) > 0) ab_err_format(ab_ctx_error_get(ctx, ab_ctx_error_count(ctx) - 1), buf, sizeof buf);
+    AB_TEST_CHECK(strstr(buf, "error: ncv = 20 is too small for 16 gyroscopic modes: ") &&
+                      strstr(buf, "(36 .. 200) Arnoldi vectors (values below 30 are raised to 30): raise ncv"),
+                  "ncv message (raised): %s", buf);
+    on.ncv = 36;
+    ab_ctx_clear(ctx);
+    AB_TEST_CHECK(ab_modal_gyro_create(ctx, M, Ke, Kw, G, NULL, &on, &gn) == AB_OK, "ncv = nev + 2 accepted");
+    ab_modal_result_create(ctx, 2 * NB, on.n_modes, &rn);
+    AB_TEST_CHECK(gn && rn && ab_modal_gyro_solve(ctx, gn, 1.0, Omega, NULL, rn) == AB_OK, "solve with ncv = nev + 2");
+    for (int k = 0; rn && k < rn->n; k++) /* closed form of part 1, same 1e-9 */
+      AB_TEST_REL(rn->omega[k], exact[k], 1e-9, "ncv = nev + 2: Coriolis-coupled frequency vs closed form");
+    ab_modal_result_destroy(&rn);
+    ab_modal_gyro_destroy(&gn);
+    ab_ctx_clear(ctx);
+  }
   ab_modal_result_destroy(&ra);
   ab_modal_result_destroy(&rd);
   ab_modal_gyro_destroy(&g);
