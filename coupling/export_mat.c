@@ -80,6 +80,7 @@ ab_status ab_exp_write_mat(ab_ctx *ctx, const ab_exp *e, const char *path) {
   int have_tmp = 0;
   const char *fields[EXM_NNUM + EXS_NSTR];
   char hex[65];
+  const int nerr0 = ab_ctx_error_count(ctx);
   quiet_matio();
   AB_TRY(ab_exp_digest(ctx, e, hex));
   AB_TRY(ab_atomic_tmpname(ctx, path, tmp, sizeof tmp));
@@ -133,7 +134,12 @@ ab_status ab_exp_write_mat(ab_ctx *ctx, const ab_exp *e, const char *path) {
     else
       Mat_VarFree(afs);
   }
-  AB_CHECK(ok, AB_E_IO, "%s: writing the MAT file failed (disk full or out of memory?)", path);
+  if (!ok) { /* an allocation of ours that failed has recorded AB_E_NOMEM: report that, not an I/O error */
+    int nomem = 0;
+    for (int i = nerr0; i < ab_ctx_error_count(ctx); i++) nomem |= ab_ctx_error_get(ctx, i)->code == AB_E_NOMEM;
+    st = nomem ? AB_E_NOMEM : AB_ERR(ctx, AB_E_IO, "%s: writing the MAT file failed (disk full or out of memory?)", path);
+    goto cleanup;
+  }
   {
     const int rc = Mat_Close(mat);
     mat = NULL;
@@ -222,6 +228,7 @@ cleanup:
 /* A char row vector into a new string. */
 static ab_status get_string(ab_ctx *ctx, const char *path, const char *name, const matvar_t *m, char **out) {
   ab_status st = AB_OK;
+  *out = NULL;
   AB_CHECK(m, AB_E_INPUT, "%s: missing item '%s' (truncated?)", path, name);
   AB_CHECK(m->class_type == MAT_C_CHAR && m->rank == 2 && m->dims[0] <= 1, AB_E_INPUT,
            "%s: item '%s' must be a character string (got %s)", path, name, class_name(m));
@@ -236,6 +243,10 @@ static ab_status get_string(ab_ctx *ctx, const char *path, const char *name, con
   if (n) memcpy(*out, m->data, n);
   AB_CHECK(strlen(*out) == n, AB_E_INPUT, "%s: item '%s' contains a NUL character", path, name);
 cleanup:
+  if (st != AB_OK) {
+    ab_free(*out);
+    *out = NULL;
+  }
   return st;
 }
 
@@ -322,6 +333,8 @@ ab_status ab_exp_read_mat(ab_ctx *ctx, const char *path, ab_exp *e) {
              path);
     fbytes = (size_t)sb.st_size;
   }
+  /* libmatio trusts every count the file declares: the whole element tree is checked first */
+  AB_TRY(ab_exp_mat5_check(ctx, path));
   mat = Mat_Open(path, MAT_ACC_RDONLY);
   AB_CHECK(mat, AB_E_INPUT, "%s: not a readable MAT v5 file (corrupt or truncated?)", path);
   meta = read_checked(mat, "meta", fbytes, &absurd);

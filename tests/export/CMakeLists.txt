@@ -10,3 +10,10 @@ endif()
 add_test(NAME test_export_scipy COMMAND ${AB_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_export.py
          --cli $<TARGET_FILE:aeroblade> --demo $<TARGET_FILE:flightmodel_demo> --examples ${AB_EXAMPLES_DIR}
          --work ${CMAKE_CURRENT_BINARY_DIR}/scipy)
+# the MAT v5 structural check before libmatio (coupling/mat5_check.c): an independent writer (SciPy) passes,
+# corruptions get their exact messages, random ones never a signal
+add_test(NAME test_mat5_check COMMAND ${AB_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_mat5.py
+         --cli $<TARGET_FILE:aeroblade> --demo $<TARGET_FILE:flightmodel_demo> --examples ${AB_EXAMPLES_DIR}
+         --work ${CMAKE_CURRENT_BINARY_DIR}/mat5)
+# the runtime per frame: ABM4 history at sampled inputs, cached get, set_omega, airfoil tables from memory
+ab_test(test_runtime SOURCES test_runtime.c LIBS ab_coupling ab_modal ab_beam ab_fem ab_aero ab_input ab_core)

@@ -59,14 +59,13 @@ static void print_errors(ab_ctx *ctx) {
 static const struct {
   const char *path, *bug;
 } known[] = {
-    {"export_write mat",
-     "an allocation failing inside the MAT writing returns AB_E_IO (\"writing the MAT file failed\"), "
-     "not AB_E_NOMEM: coupling/export_mat.c maps every write failure to AB_E_IO"},
+    /* none open; "export_write mat" (AB_E_IO instead of AB_E_NOMEM) was fixed in session 2 */
+    {NULL, NULL},
 };
 
 static const char *known_bug(const char *name) {
   for (size_t i = 0; i < sizeof known / sizeof known[0]; i++)
-    if (strcmp(known[i].path, name) == 0) return known[i].bug;
+    if (known[i].path && strcmp(known[i].path, name) == 0) return known[i].bug;
   return NULL;
 }
 
