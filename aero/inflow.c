@@ -62,11 +62,17 @@ double ab_aero_inflow_ground_factor(double h) {
   return k < 1.0 ? k : 1.0;
 }
 
+/* |g(x)| = |2 x sqrt(mu^2 + (lambda_f + x)^2) - CT|, the momentum residual */
+static double momentum_residual(double mu, double lambda_f, double ct, double x) {
+  double lam = lambda_f + x;
+  return fabs(2.0 * x * sqrt(mu * mu + lam * lam) - ct);
+}
+
 ab_status ab_inflow_momentum(ab_ctx *ctx, const ab_aero_inflow_opts *o, double mu, double lambda_f, double ct,
                              double *u, int *iters) {
   ab_status st = AB_OK;
-  double x = 0.0;
-  int it = 0, conv = 0;
+  double x = 0.0, dx = 0.0, r_m2 = -1.0, r_m1 = -1.0, r_end;
+  int it = 0, conv = 0, undefined = 0;
   AB_CHECK(isfinite(mu) && mu >= 0.0, AB_E_INPUT, "inflow: advance ratio mu must be >= 0, got %g", mu);
   AB_CHECK(isfinite(lambda_f), AB_E_INPUT, "inflow: free-stream inflow ratio must be finite, got %g", lambda_f);
   AB_CHECK(isfinite(ct) && ct >= 0.0, AB_E_INPUT, "inflow: momentum theory needs a thrust coefficient CT >= 0, got %g",
@@ -80,21 +86,54 @@ ab_status ab_inflow_momentum(ab_ctx *ctx, const ab_aero_inflow_opts *o, double m
   x = sqrt(0.5 * ct);
   for (it = 1; it <= o->max_iter; it++) {
     double lam = lambda_f + x, s = sqrt(mu * mu + lam * lam);
-    double g = 2.0 * x * s - ct, dg = 2.0 * s + 2.0 * x * lam / s, dx;
-    if (!(s > 0.0) || !(dg != 0.0)) break;
+    double g = 2.0 * x * s - ct, dg = 2.0 * s + 2.0 * x * lam / s;
+    r_m2 = r_m1;
+    r_m1 = fabs(g);
+    if (!(s > 0.0) || !(dg != 0.0)) {
+      undefined = 1;
+      break;
+    }
     dx = g / dg;
     x -= dx;
-    if (!isfinite(x)) break;
+    if (!isfinite(x)) {
+      undefined = 1;
+      break;
+    }
     if (fabs(dx) <= o->tol) {
       conv = 1;
       break;
     }
   }
+  if (!conv) {
+    /* Two ways to fail: the iteration limit cut a converging iteration short (the residual fell over the last
+     * steps, up to three), or Newton does not settle: in descent (lambda_f < 0) g has a local maximum and, with
+     * little edgewise flow, no root near the hover guess, and Newton cycles or meets g' = 0, the vortex-ring region
+     * where momentum theory fails (Johnson, Helicopter Theory, sec. 4.1.2). */
+    r_end = undefined ? -1.0 : momentum_residual(mu, lambda_f, ct, x);
+    if (!undefined && r_end < r_m1 && (r_m2 < 0.0 || r_m1 < r_m2)) {
+      st = AB_ERR(ctx, AB_E_NO_CONVERGENCE,
+                  "inflow: momentum inflow did not converge in %d iterations (CT = %g, mu = %g, lambda_f = %g): the "
+                  "iteration limit was reached with the residual still decreasing (|2 lambda_i V - CT| = %.3g, last "
+                  "step %.3g, tolerance %g): raise max_iter (now %d)",
+                  o->max_iter, ct, mu, lambda_f, r_end, fabs(dx), o->tol, o->max_iter);
+    } else if (lambda_f < 0.0) {
+      st = AB_ERR(ctx, AB_E_NO_CONVERGENCE,
+                  "inflow: momentum inflow did not converge in %d iterations (CT = %g, mu = %g, lambda_f = %g): the "
+                  "Newton iteration %s (|2 lambda_i V - CT| = %.3g) in descent: momentum theory has no solution here "
+                  "(vortex-ring state?)",
+                  it > o->max_iter ? o->max_iter : it, ct, mu, lambda_f,
+                  undefined ? "met a zero slope" : "oscillates without settling", undefined ? r_m1 : r_end);
+    } else {
+      st = AB_ERR(ctx, AB_E_NO_CONVERGENCE,
+                  "inflow: momentum inflow did not converge in %d iterations (CT = %g, mu = %g, lambda_f = %g): the "
+                  "Newton iteration %s (|2 lambda_i V - CT| = %.3g) although it converges for lambda_f >= 0: check CT "
+                  "and mu, or a tolerance below rounding (now %g)",
+                  it > o->max_iter ? o->max_iter : it, ct, mu, lambda_f,
+                  undefined ? "met a zero slope" : "does not settle", undefined ? r_m1 : r_end, o->tol);
+    }
+    goto cleanup;
+  }
 done:
-  AB_CHECK(conv, AB_E_NO_CONVERGENCE,
-           "inflow: momentum inflow did not converge in %d iterations (CT = %g, mu = %g, lambda_f = %g): "
-           "momentum theory has no solution here (vortex-ring state?)",
-           o->max_iter, ct, mu, lambda_f);
   *u = x;
   if (iters) *iters = it;
 cleanup:

@@ -21,6 +21,15 @@ static int has_message(ab_ctx *ctx, const char *needle) {
   return 0;
 }
 
+/* the last error's message is exactly `want` (printed when not) */
+static int last_is(ab_ctx *ctx, const char *want) {
+  int n = ab_ctx_error_count(ctx);
+  const char *got = n > 0 ? ab_ctx_error_get(ctx, n - 1)->msg : "(no error)";
+  if (strcmp(got, want) == 0) return 1;
+  printf("     message was: %s\n     expected:    %s\n", got, want);
+  return 0;
+}
+
 static void show(ab_ctx *ctx, const char *what) {
   char buf[1024];
   for (int i = 0; i < ab_ctx_error_count(ctx); i++) {
@@ -126,6 +135,61 @@ static void inflow_no_convergence(ab_ctx *ctx) {
     AB_TEST_CHECK(st == AB_E_NO_CONVERGENCE, "steady inflow with max_iter = 1: %s, expected AB_E_NO_CONVERGENCE",
                   ab_status_name(st));
     AB_TEST_CHECK(has_message(ctx, "converge"), "inflow message says what did not converge");
+    /* one Newton step from sqrt(CT/2) lowers the residual (forward flight, lambda_f = 0: g is monotonic and Newton
+     * converges from there, Johnson, Helicopter Theory, sec. 4.1): the limit is the cause, not the physics. The
+     * residual and step are those of one Newton step x1 = x0 - g(x0)/g'(x0), x0 = sqrt(CT/2) = 0.06325, evaluated
+     * by hand (Python, double precision): |g(x1)| = 0.00107, |x1 - x0| = 0.0482 */
+    AB_TEST_CHECK(last_is(ctx, "inflow: momentum inflow did not converge in 1 iterations (CT = 0.008, mu = 0.3, "
+                               "lambda_f = 0): the iteration limit was reached with the residual still decreasing "
+                               "(|2 lambda_i V - CT| = 0.00107, last step 0.0482, tolerance 1e-13): raise max_iter "
+                               "(now 1)"),
+                  "max_iter 1: the limit message, no vortex-ring hint");
+    AB_TEST_CHECK(!has_message(ctx, "vortex"), "no vortex-ring hint for a low iteration limit");
+  }
+  ab_aero_inflow_destroy(&f);
+  /* the physical failure: slow descent (lambda_f = -1.72 v_h, v_h = sqrt(CT/2)) with little edgewise flow
+   * (mu = 0.02), inside the vortex-ring band -2 v_h < lambda_f < 0 where momentum theory has no valid solution
+   * (Johnson, Helicopter Theory, sec. 4.1.2); Newton from the hover value falls into a 2-cycle. The default limit
+   * (100) cannot help, and the message must say so, with the hint (the residual after 100 steps, 0.00297, from
+   * the same iteration run in Python: one point of the 2-cycle) */
+  ab_aero_inflow_opts_default(&o);
+  o.model = AB_AERO_INFLOW_UNIFORM;
+  ab_ctx_clear(ctx);
+  st = ab_aero_inflow_create(ctx, &o, &f);
+  if (st == AB_OK) {
+    ab_aero_inflow_flight fd = {0.02, -1.72 * sqrt(0.5 * 0.008)};
+    st = ab_aero_inflow_steady_loads(ctx, f, &fd, 0.008, 0.0, 0.0, x, &res);
+    show(ctx, "inflow in the vortex-ring band");
+    AB_TEST_CHECK(st == AB_E_NO_CONVERGENCE, "vortex-ring band: %s, expected AB_E_NO_CONVERGENCE", ab_status_name(st));
+    AB_TEST_CHECK(last_is(ctx, "inflow: momentum inflow did not converge in 100 iterations (CT = 0.008, mu = 0.02, "
+                               "lambda_f = -0.108782): the Newton iteration oscillates without settling "
+                               "(|2 lambda_i V - CT| = 0.00297) in descent: momentum theory has no solution here "
+                               "(vortex-ring state?)"),
+                  "vortex-ring band: the physical message with the hint");
+    /* hover descent at exactly lambda_f = -v_h: the hover guess x0 = v_h puts the flow through the disk at zero,
+     * V = 0 and g' = 0 at the first step (g(x0) = -CT) */
+    fd.mu = 0.0;
+    fd.lambda_f = -sqrt(0.5 * 0.008);
+    ab_ctx_clear(ctx);
+    st = ab_aero_inflow_steady_loads(ctx, f, &fd, 0.008, 0.0, 0.0, x, &res);
+    AB_TEST_CHECK(st == AB_E_NO_CONVERGENCE &&
+                      last_is(ctx, "inflow: momentum inflow did not converge in 1 iterations (CT = 0.008, mu = 0, "
+                                   "lambda_f = -0.0632456): the Newton iteration met a zero slope "
+                                   "(|2 lambda_i V - CT| = 0.008) in descent: momentum theory has no solution here "
+                                   "(vortex-ring state?)"),
+                  "descent at -v_h: zero slope, with the hint");
+    /* climb or level flight: Newton converges, but an absolute tolerance below the rounding of a large root
+     * (CT = 1e12: x = sqrt(CT/2) = 7.07e5, one ulp 1.2e-10 >> tol 1e-13) never passes; no vortex-ring hint */
+    fd.mu = 0.0;
+    fd.lambda_f = 0.0;
+    ab_ctx_clear(ctx);
+    st = ab_aero_inflow_steady_loads(ctx, f, &fd, 1e12, 0.0, 0.0, x, &res);
+    show(ctx, "inflow, tolerance below rounding");
+    AB_TEST_CHECK(st == AB_E_NO_CONVERGENCE && has_message(ctx, "the Newton iteration does not settle (") &&
+                      has_message(ctx, ") although it converges for lambda_f >= 0: check CT and mu, or a tolerance "
+                                       "below rounding (now 1e-13)") &&
+                      !has_message(ctx, "vortex"),
+                  "tolerance below rounding: the stall message, no hint");
   }
   ab_aero_inflow_destroy(&f);
 }
