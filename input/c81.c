@@ -404,8 +404,8 @@ ab_status ab_input_c81_create(ab_ctx *ctx, const char *source, const char *name,
   AB_CHECK(name && src && table, AB_E_USAGE, "ab_input_c81_create: NULL argument");
   *table = NULL;
   const char *sn = source ? source : "<memory>";
-  AB_CHECK(strlen(name) <= C81_NAME, AB_E_INPUT, "%s: airfoil table name \"%s\" is longer than %d characters", sn,
-           name, C81_NAME);
+  AB_CHECK(strlen(name) <= C81_NAME, AB_E_INPUT, "%s: airfoil table name \"%s\" is longer than %d characters", sn, name,
+           C81_NAME);
   AB_ALLOC(t, 1);
   snprintf(t->name, sizeof t->name, "%s", name);
   t->path = ab_strdup(ctx, sn);
