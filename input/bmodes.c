@@ -466,6 +466,7 @@ typedef struct secs {
   int n;
   double *v;     /* n x N_SEC, row-major */
   int *row_line; /* n */
+  int *edge_col; /* n: column of each row's edge_stff value (0 if missing) */
   int hdr_line;  /* line of the column titles */
   int hdr_col[N_SEC];
 } secs;
@@ -692,6 +693,7 @@ static ab_status parse_secs(rd *r, secs *s) {
   }
   AB_ALLOC(s->v, (size_t)s->n * N_SEC);
   AB_ALLOC(s->row_line, s->n);
+  AB_ALLOC(s->edge_col, s->n);
   for (int i = 0; i < s->n; i++) {
     const line *l;
     int pos = 0, k = 0;
@@ -714,6 +716,7 @@ static ab_status parse_secs(rd *r, secs *s) {
                t.len, t.s);
         break;
       }
+      if (k == S_EDGE_STFF) s->edge_col[i] = t.col;
       if (!tok_double(&t, &row[k])) {
         rd_err(r, l->no, t.col, "%s must be a number [%s], got \"%.*s\"", SEC_COLS[k].name, SEC_COLS[k].unit, t.len,
                t.s);
@@ -835,7 +838,22 @@ static ab_status build_sections(ab_ctx *ctx, const bmi *b, const secs *s, rd *sr
     out->col[AB_INPUT_COL_TC_OFFSET][i] = -mu[M_TC_OFFST] * v[S_TC];
     out->col[AB_INPUT_COL_SC_OFFSET][i] = -mu[M_SC_OFFST] * v[S_SC];
     if (inertia_twist) out->col[AB_INPUT_COL_INERTIA_TWIST][i] = -v[S_TW_INER] * AB_DEG;
+    { /* BModes's edge_stff is the whole chordwise bending stiffness about its beam axis: its strain energy is
+         EA u'^2 - 2 EA e_A u' kc + edge_stff kc^2 (Struct.f90: ek(i4,j4) += hshs*ceicss with ceicss = eiz cos^2 +
+         eiy sin^2, ek(i,j4) -= huphs*eac*ea*cos; e_A = tc_offst - sc_offst, BModes.f90). Ours is
+         EA (u' - e_A kc)^2 + EI_lag kc^2 (beam/flt.c, timoshenko.c: EI about the tension centre), so the same
+         energy needs EI_lag = edge_stff - EA e_A^2 (docs/bmodes.md). */
+      double eA = out->col[AB_INPUT_COL_TC_OFFSET][i] - out->col[AB_INPUT_COL_SC_OFFSET][i];
+      double EAe2 = out->col[AB_INPUT_COL_EA][i] * eA * eA, EIb = out->col[AB_INPUT_COL_EI_LAG][i];
+      if (EAe2 > 0 && !(EIb - EAe2 > 0))
+        rd_err(sr, s->row_line[i], s->edge_col[i],
+               "edge_stff %g N m^2 (x edge_stff_mult) must exceed axial_stff (tc_offst - sc_offst)^2 = %g N m^2: "
+               "BModes's edge stiffness is about the beam axis and includes the tension-centre offset term",
+               EIb, EAe2);
+      out->col[AB_INPUT_COL_EI_LAG][i] = EIb - EAe2;
+    }
   }
+  if (sr->nerr > 0) st = AB_E_INPUT;
 cleanup:
   return st;
 }
@@ -938,5 +956,6 @@ cleanup:
   ab_free(b.el_loc);
   ab_free(s.v);
   ab_free(s.row_line);
+  ab_free(s.edge_col);
   return st;
 }

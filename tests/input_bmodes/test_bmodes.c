@@ -152,7 +152,9 @@ static void test_test01(ab_ctx *ctx) {
     AB_TEST_NEAR(s->col[AB_INPUT_COL_R][20], R, 0.0, "sec_loc 1 -> r = radius");
     AB_TEST_NEAR(s->col[AB_INPUT_COL_MASS][0], 1447.607, 0.0, "mass_den row 1");
     AB_TEST_NEAR(s->col[AB_INPUT_COL_EI_FLAP][2], 1020.62e6, 0.0, "flp_stff row 3");
-    AB_TEST_NEAR(s->col[AB_INPUT_COL_EI_LAG][2], 1092.28e6, 0.0, "edge_stff row 3");
+    /* edge_stff about BModes's beam axis -> EI_lag about the tension centre: minus EA e_A^2, e_A = tc - sc
+     * = 0 - 0.005 m (docs/bmodes.md; BModes Struct.f90 strain energy) */
+    AB_TEST_REL(s->col[AB_INPUT_COL_EI_LAG][2], 1092.28e6 - 2611.3e6 * 0.005 * 0.005, ULP4, "edge_stff row 3");
     AB_TEST_NEAR(s->col[AB_INPUT_COL_GJ][2], 343.81e6, 0.0, "tor_stff row 3");
     AB_TEST_NEAR(s->col[AB_INPUT_COL_EA][20], 118.5e6, 0.0, "axial_stff row 21");
     AB_TEST_NEAR(s->col[AB_INPUT_COL_I_FLAP][2], 68.241, 0.0, "flp_iner row 3");
@@ -319,7 +321,8 @@ static void test_multipliers(ab_ctx *ctx) {
     AB_TEST_REL(s->col[AB_INPUT_COL_I_FLAP][1], 3.0 * 3.0, ULP4, "flp_iner_mult 3 (not times sec_mass_mult)");
     AB_TEST_REL(s->col[AB_INPUT_COL_I_LAG][1], 4.0 * 30.0, ULP4, "lag_iner_mult 4");
     AB_TEST_REL(s->col[AB_INPUT_COL_EI_FLAP][1], 5.0 * 5.0e7, ULP4, "flp_stff_mult 5 (Fortran D exponent read)");
-    AB_TEST_REL(s->col[AB_INPUT_COL_EI_LAG][1], 6.0 * 3.0e8, ULP4, "edge_stff_mult 6");
+    /* edge_stff_mult 6, less EA e_A^2 with the scaled EA and offsets: e_A = -3 (0.04) - (-(-1)(-0.01)) = -0.11 m */
+    AB_TEST_REL(s->col[AB_INPUT_COL_EI_LAG][1], 6.0 * 3.0e8 - 8.0 * 2.0e9 * 0.11 * 0.11, ULP4, "edge_stff_mult 6");
     AB_TEST_REL(s->col[AB_INPUT_COL_GJ][1], 7.0 * 1.0e7, ULP4, "tor_stff_mult 7");
     AB_TEST_REL(s->col[AB_INPUT_COL_EA][1], 8.0 * 2.0e9, ULP4, "axial_stff_mult 8");
     AB_TEST_REL(s->col[AB_INPUT_COL_CG_OFFSET][1], -0.5 * 0.12, ULP4, "cg_offst_mult 0.5, sign flipped");
@@ -503,6 +506,14 @@ static void test_bad(ab_ctx *ctx) {
        "0.01     11.100   11.100 1447.607  646.044   646.044  7681.46E+06  7681.46E+06  2655.23E+06  17152.7E+06    "
        "0.000     0.000    0.0",
        0, NULL, "bad_first.dat:6:1: error: sec_loc of the first section must be 0 (the hub radius), got \"0.01\"",
+       AB_E_INPUT, 0},
+      {"bad_edge_tc.dat", 1, 26,
+       "1.00000   0.000    0.000   11.353    0.019     0.747     0.23E+06     7.87E+06     0.18E+06    118.5E+06    "
+       "0.220     0.098    0.5",
+       0, NULL,
+       "bad_edge_tc.dat:26:71: error: edge_stff 7.87e+06 N m^2 (x edge_stff_mult) must exceed axial_stff (tc_offst - "
+       "sc_offst)^2 = 1.91501e+07 N m^2: BModes's edge stiffness is about the beam axis and includes the "
+       "tension-centre offset term",
        AB_E_INPUT, 0},
       {"bad_iner.dat", 1, 6,
        "0.00000  11.100   11.100 1447.607  -1        646.044  7681.46E+06  7681.46E+06  2655.23E+06  17152.7E+06    "

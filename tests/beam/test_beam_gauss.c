@@ -1,0 +1,231 @@
+/* Section properties at the quadrature points (beam/quad.c) against the earlier nodal sampling, and
+ * BModes' per-element midpoint sampling reproduced, on the two strongly non-uniform blades we have:
+ * the NREL 5-MW example (49 stations) and BModes Test01 (21 stations, a 1448 kg/m root station over the
+ * first 2 % of the span).
+ *
+ * The two older schemes are emulated by rewriting the section table, so the same element code runs all three:
+ *  - nodal:    a table with one row per mesh node holding the table's value there (linear between nodes):
+ *              exactly the earlier scheme (properties sampled at the nodes, linear inside each element);
+ *  - midpoint: per element, every property constant at its value at the element midpoint (a step at each
+ *              node), except the twist, kept linear from the original table at each station - what BModes
+ *              and pybmodes do (pybmodes src/pybmodes/fem/assembly.py compute_element_props: np.interp at
+ *              xmid for mass, EI, GJ, EA, inertias, offsets; element.py: twist np.interp at the Gauss points).
+ * SPDX-License-Identifier: GPL-2.0-or-later */
+#include "ab_test.h"
+#include "beam/beam_fixture.h"
+#include "beam/beam_impl.h"
+
+#include <stdlib.h>
+
+#define NMODES 6
+#define MAXROWS 2048
+
+enum { SCHEME_GAUSS = 0, SCHEME_NODAL = 1, SCHEME_MIDPOINT = 2 };
+static const char *scheme_name[] = {"gauss", "nodal", "midpoint"};
+
+/* linear interpolation of column c of the original table at r */
+static double tab_at(const ab_input_sections *t, int c, double r) {
+  const double *R = t->col[AB_INPUT_COL_R], *v = t->col[c];
+  int i = 0;
+  if (r <= R[0]) return v[0];
+  if (r >= R[t->n - 1]) return v[t->n - 1];
+  while (i + 2 < t->n && R[i + 1] <= r) i++;
+  return v[i] + (v[i + 1] - v[i]) * (r - R[i]) / (R[i + 1] - R[i]);
+}
+
+typedef struct alt_table {
+  ab_input_sections saved;
+  double *col[AB_INPUT_NCOL];
+} alt_table;
+
+/* Replace m's section table by the scheme's rewrite for the mesh nodes[0..nn-1]; restore with alt_restore. */
+static void alt_make(ab_input_model *m, const double *nodes, int nn, int scheme, alt_table *a) {
+  const ab_input_sections *t = &a->saved;
+  double *r = calloc(MAXROWS, sizeof *r);
+  int n = 0;
+  a->saved = m->sections;
+  if (scheme == SCHEME_NODAL) {
+    for (int i = 0; i < nn; i++) r[n++] = nodes[i];
+  } else { /* midpoint: rows at both ends of every element and at the original stations inside it */
+    for (int e = 0; e + 1 < nn; e++) {
+      r[n++] = nodes[e];
+      for (int i = 0; i < t->n; i++)
+        if (t->col[AB_INPUT_COL_R][i] > nodes[e] + 1e-9 && t->col[AB_INPUT_COL_R][i] < nodes[e + 1] - 1e-9)
+          r[n++] = t->col[AB_INPUT_COL_R][i];
+      r[n++] = nodes[e + 1];
+    }
+  }
+  for (int c = 0; c < AB_INPUT_NCOL; c++) {
+    a->col[c] = NULL;
+    if (!t->col[c]) continue;
+    a->col[c] = calloc((size_t)n, sizeof(double));
+    for (int i = 0, e = 0; i < n; i++) {
+      double x = r[i];
+      if (c == AB_INPUT_COL_R) {
+        a->col[c][i] = x;
+        continue;
+      }
+      if (scheme >= SCHEME_MIDPOINT && c != AB_INPUT_COL_TWIST && c != AB_INPUT_COL_INERTIA_TWIST) {
+        while (e + 2 < nn && (x > nodes[e + 1] || (x == nodes[e + 1] && i > 0 && r[i - 1] == x))) e++;
+        x = 0.5 * (nodes[e] + nodes[e + 1]);
+      }
+      a->col[c][i] = tab_at(t, c, x);
+    }
+  }
+  m->sections.n = n;
+  memcpy(m->sections.col, a->col, sizeof a->col);
+  m->sections.airfoil = NULL;
+  m->sections.row_loc = NULL;
+  free(r);
+}
+
+static void alt_restore(ab_input_model *m, alt_table *a) {
+  m->sections = a->saved;
+  for (int c = 0; c < AB_INPUT_NCOL; c++) free(a->col[c]);
+}
+
+/* First NMODES frequencies (Hz, ascending) of model m at its speed, nel uniform elements (0 = the model's
+ * mesh), element family el, with the scheme. Returns 0 on success. */
+static int freqs(ab_ctx *ctx, ab_input_model *m, int nel, ab_beam_element el, int scheme, double f[NMODES],
+                 char lab[NMODES][8]) {
+  ab_beam_opts o;
+  ab_beam *b = NULL;
+  ab_modal_result *res = NULL;
+  alt_table a;
+  double nodes[512];
+  int nn, ok = 1;
+  ab_beam_opts_default(&o);
+  o.element = el;
+  o.n_elements = nel;
+  if (nel > 0) {
+    nn = nel + 1;
+    for (int i = 0; i < nn; i++) nodes[i] = m->root.offset + (m->rotor.radius - m->root.offset) * i / nel;
+    nodes[nel] = m->rotor.radius;
+  } else {
+    nn = m->n_nodes;
+    for (int i = 0; i < nn; i++) nodes[i] = m->nodes[i];
+  }
+  if (scheme != SCHEME_GAUSS) alt_make(m, nodes, nn, scheme, &a);
+  if (ab_beam_create(ctx, m, &o, &b) == AB_OK && (res = bf_modes(ctx, b, m->rotor.omega, NMODES)) != NULL) {
+    for (int k = 0; k < NMODES; k++) {
+      f[k] = res->omega[k] / (2 * M_PI);
+      snprintf(lab[k], 8, "%s", res->label[k]);
+    }
+    ok = 0;
+  } else
+    for (int i = 0; i < ab_ctx_error_count(ctx); i++) printf("error: %s\n", ab_ctx_error_get(ctx, i)->msg);
+  ab_modal_result_destroy(&res);
+  ab_beam_destroy(&b);
+  if (scheme != SCHEME_GAUSS) alt_restore(m, &a);
+  return ok;
+}
+
+/* Convergence study on model m: error of the first NMODES frequencies against the 256-element Gauss
+ * solution (the table-defined blade; 256 vs 384 elements agree to 4e-8 on Test01), for 6, 12, 24, 48 uniform
+ * elements, Gauss and nodal schemes; observed order log2(e_n / e_2n). Checks on the bending modes (the first
+ * n_bend): the Gauss scheme is at least 5x closer than the nodal one at 12 and 24 elements (the nodal chord of
+ * a kinked table is an O(h^2) error with a large constant), its error at 12 elements is below max_err12, and
+ * its order fitted from 6 to 24 elements is at least min_order. Expected orders: O(h^4) eigenvalue error for
+ * cubic Hermite / exact-flexibility elements with exactly integrated data (Strang & Fix 1973, "An Analysis of
+ * the Finite Element Method", sec 6.3); less where the solution is not yet resolved (Test01's root, EI falling
+ * 6.5x within 0.7 m, and the 4-point rule on its rational 1/EI flexibility in the Timoshenko element, see
+ * beam/README.md). The thresholds sit below the measured values (printed) with some margin. */
+static void study(ab_ctx *ctx, ab_input_model *m, const char *name, ab_beam_element el, int n_bend, double min_order,
+                  double max_err12) {
+  static const int ns[4] = {6, 12, 24, 48};
+  double ref[NMODES], f[2][4][NMODES], err[2][4][NMODES];
+  char lab[NMODES][8], l2[NMODES][8];
+  if (freqs(ctx, m, 256, el, SCHEME_GAUSS, ref, lab)) {
+    AB_TEST_CHECK(0, "%s: reference solve", name);
+    return;
+  }
+  printf("%s (%s), reference 256 elements (Gauss):", name, ab_beam_element_name(el));
+  for (int k = 0; k < NMODES; k++) printf(" %s %.6f", lab[k], ref[k]);
+  printf(" Hz\n");
+  for (int s = 0; s < 2; s++)
+    for (int i = 0; i < 4; i++) {
+      int rc = freqs(ctx, m, ns[i], el, s, f[s][i], l2);
+      AB_TEST_CHECK(rc == 0, "%s %s %d elements solved", name, scheme_name[s], ns[i]);
+      for (int k = 0; k < NMODES; k++) err[s][i][k] = rc ? NAN : fabs(f[s][i][k] - ref[k]) / ref[k];
+    }
+  for (int s = 0; s < 2; s++) {
+    printf("  %-6s rel. error    ", scheme_name[s]);
+    for (int k = 0; k < NMODES; k++) printf(" %-9s", lab[k]);
+    printf("\n");
+    for (int i = 0; i < 4; i++) {
+      printf("    %3d elements     ", ns[i]);
+      for (int k = 0; k < NMODES; k++) printf(" %.2e ", err[s][i][k]);
+      printf("\n");
+    }
+    for (int i = 0; i + 1 < 4; i++) {
+      printf("    order %2d->%-2d    ", ns[i], ns[i + 1]);
+      for (int k = 0; k < NMODES; k++) printf(" %-9.2f", log2(err[s][i][k] / err[s][i + 1][k]));
+      printf("\n");
+    }
+  }
+  for (int k = 0; k < n_bend; k++) {
+    double pg = log2(err[0][0][k] / err[0][2][k]) / 2;
+    for (int i = 1; i <= 2; i++)
+      AB_TEST_CHECK(err[0][i][k] * 5 < err[1][i][k], "%s %s %s, %d el.: Gauss error %.2e 5x below nodal %.2e", name,
+                    ab_beam_element_name(el), lab[k], ns[i], err[0][i][k], err[1][i][k]);
+    AB_TEST_CHECK(err[0][1][k] < max_err12, "%s %s %s: Gauss error at 12 elements %.2e < %.0e", name,
+                  ab_beam_element_name(el), lab[k], err[0][1][k], max_err12);
+    AB_TEST_CHECK(pg >= min_order, "%s %s %s: Gauss order 6->24 elements %.2f >= %.1f", name, ab_beam_element_name(el),
+                  lab[k], pg, min_order);
+  }
+}
+
+static ab_input_model *load(ab_ctx *ctx, const char *path) {
+  ab_input_model *m = NULL;
+  if (ab_input_model_read(ctx, path, &m) != AB_OK)
+    for (int i = 0; i < ab_ctx_error_count(ctx); i++) printf("error: %s\n", ab_ctx_error_get(ctx, i)->msg);
+  AB_TEST_CHECK(m != NULL, "read %s", path);
+  return m;
+}
+
+int main(void) {
+  ab_ctx *ctx = NULL;
+  ab_input_model *t01 = NULL, *nrel = NULL;
+  if (ab_ctx_create(&ctx) != AB_OK) return 1;
+  t01 = load(ctx, AB_REFERENCE_DIR "/bmodes/Test01_nonunif_blade.bmi");
+  nrel = load(ctx, AB_EXAMPLES_DIR "/nrel5mw.yaml");
+  if (t01) {
+    /* measured (Gauss): orders 6->24 1.2..2.6 (Timoshenko, lag modes held by the root quadrature), 1.6..1.9
+       (flt); error at 12 elements <= 9.9e-4 (Timoshenko), 6.4e-3 (flt) */
+    study(ctx, t01, "BModes Test01", AB_BEAM_TIMOSHENKO, 5, 1.0, 2e-3);
+    study(ctx, t01, "BModes Test01", AB_BEAM_FLT, 5, 1.4, 1e-2);
+  }
+  if (nrel) {
+    /* measured (Gauss): orders 6->24 3.6..4.1 (Timoshenko), 2.1..2.9 (flt); error at 12 elements <= 8.8e-4
+       (Timoshenko), 1.4e-3 (flt) */
+    study(ctx, nrel, "NREL 5-MW", AB_BEAM_TIMOSHENKO, 5, 3.4, 2e-3);
+    study(ctx, nrel, "NREL 5-MW", AB_BEAM_FLT, 5, 2.0, 3e-3);
+  }
+
+  /* BModes Test01 against pybmodes' reference output (SMI-Lab-Inha/pybmodes
+   * tests/data/certtest/expected/Test01_nonunif_blade.out, the file's own 12-element mesh, 60 rpm):
+   * 1F 1.7517, 1L 1.9444, 2F 4.1912, 2L 6.3492, 3F 8.2913, 1T 10.250 Hz (5 digits printed). */
+  if (t01) {
+    static const double peer[NMODES] = {1.7517, 1.9444, 4.1912, 6.3492, 8.2913, 10.250};
+    double f[3][NMODES];
+    char lab[NMODES][8];
+    for (int s = 0; s < 3; s++) {
+      int rc = freqs(ctx, t01, 0, AB_BEAM_FLT, s, f[s], lab);
+      AB_TEST_CHECK(rc == 0, "Test01 flt, own 12-element mesh, %s scheme", scheme_name[s]);
+      printf("Test01 flt, file mesh (12 el.), %-8s:", scheme_name[s]);
+      for (int k = 0; k < NMODES; k++) printf(" %s %.4f (%+.2f %%)", lab[k], f[s][k], 100 * (f[s][k] / peer[k] - 1));
+      printf("\n");
+    }
+    /* midpoint sampling reproduces the peer: 0.5 % (measured: 1F +0.01, 1L -0.07, 2F +0.09, 2L -0.25, 3F +0.31,
+       1T -0.02 %). What is left is BModes's own section model (docs/bmodes.md): no bending rotary inertia, the
+       c.g. offset taken from the beam axis, not the shear centre. The Gauss scheme on the same mesh is the
+       table-defined blade, 1.8-5.2 % above the peer; the nodal scheme (the earlier one) 2.8-9.8 %. */
+    for (int k = 0; k < NMODES; k++)
+      AB_TEST_CHECK(fabs(f[SCHEME_MIDPOINT][k] / peer[k] - 1) < 5e-3, "Test01 midpoint sampling vs pybmodes, %s: %.4f vs %.4f Hz",
+                    lab[k], f[SCHEME_MIDPOINT][k], peer[k]);
+  }
+  ab_input_model_destroy(&t01);
+  ab_input_model_destroy(&nrel);
+  ab_ctx_destroy(&ctx);
+  return ab_test_summary();
+}
