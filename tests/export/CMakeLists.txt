@@ -17,5 +17,3 @@ add_test(NAME test_mat5_check COMMAND ${AB_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/
          --work ${CMAKE_CURRENT_BINARY_DIR}/mat5)
 # the runtime per frame: ABM4 history at sampled inputs, cached get, set_omega, airfoil tables from memory
 ab_test(test_runtime SOURCES test_runtime.c LIBS ab_coupling ab_modal ab_beam ab_fem ab_aero ab_input ab_core)
-# the runtime per frame: ABM4 history at sampled inputs, cached get, set_omega, airfoil tables from memory
-ab_test(test_runtime SOURCES test_runtime.c LIBS ab_coupling ab_modal ab_beam ab_fem ab_aero ab_input ab_core)
