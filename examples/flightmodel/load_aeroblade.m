@@ -19,6 +19,12 @@ function ab = load_aeroblade(file)
   ab.Asys = @(Omega) [zeros(n), eye(n); -Minv * (H * d.Ke + Omega.^2 * d.Komega), -Minv * (d.C + Omega * d.G)];
   ab.outputs = d.ss_outputs;
   ab.sys = [];
+  if exist('OCTAVE_VERSION', 'builtin') && ~(exist('ss') == 2 || exist('ss') == 5)
+    try
+      pkg load control   % Octave: ss() lives in the control package (Debian: octave-control)
+    catch
+    end
+  end
   if exist('ss') == 2 || exist('ss') == 5
     try
       ab.sys = ss(d.ss_A, d.ss_B, d.ss_C, d.ss_D);

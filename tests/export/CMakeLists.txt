@@ -17,3 +17,7 @@ add_test(NAME test_mat5_check COMMAND ${AB_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/
          --work ${CMAKE_CURRENT_BINARY_DIR}/mat5)
 # the runtime per frame: ABM4 history at sampled inputs, cached get, set_omega, airfoil tables from memory
 ab_test(test_runtime SOURCES test_runtime.c LIBS ab_coupling ab_modal ab_beam ab_fem ab_aero ab_input ab_core)
+# GNU Octave as a second independent consumer (load_aeroblade.m); skipped (77) without octave-cli
+add_test(NAME test_export_octave COMMAND ${AB_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_octave.py
+         --cli $<TARGET_FILE:aeroblade> --examples ${AB_EXAMPLES_DIR} --work ${CMAKE_CURRENT_BINARY_DIR}/octave)
+set_tests_properties(test_export_octave PROPERTIES SKIP_RETURN_CODE 77)
