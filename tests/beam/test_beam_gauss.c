@@ -175,6 +175,188 @@ static void study(ab_ctx *ctx, ab_input_model *m, const char *name, ab_beam_elem
   }
 }
 
+/* first error message containing want */
+static int has_msg(const ab_ctx *ctx, const char *want) {
+  for (int i = 0; i < ab_ctx_error_count(ctx); i++)
+    if (strstr(ab_ctx_error_get(ctx, i)->msg, want)) return 1;
+  return 0;
+}
+
+/* Rigid flap rotation about a hinged root, w = r - r0, w' = 1 (exact in both element families): its mass and
+ * centrifugal-stiffness products are integrals of the table, exact for any property steps, kinks or point masses
+ * inside elements: x^T M x = int m (r - r0)^2 dr + sum M_p (r_p - r0)^2 and, with no rotary inertia, offsets or
+ * precone, x^T Komega x = int T dr = int m s (s - r0) ds + sum M_p r_p (r_p - r0) (T = int_r^R m s ds per
+ * Omega^2, swapping the order of integration). */
+static void rigid_rotation(const ab_beam *b, double r0, double *x) {
+  const ab_fem_dofmap *map = ab_beam_dofmap(b);
+  const double *nr = ab_beam_node_r(b);
+  memset(x, 0, sizeof(double) * (size_t)ab_beam_n_dof(b));
+  for (int i = 0; i < ab_beam_n_nodes(b); i++) {
+    int dw = ab_fem_dofmap_reduced(map, ab_beam_node_dof(b, i, AB_BEAM_W));
+    int ds = ab_fem_dofmap_reduced(map, ab_beam_node_dof(b, i, AB_BEAM_WS));
+    if (dw >= 0) x[dw] = nr[i] - r0;
+    if (ds >= 0) x[ds] = 1.0;
+  }
+}
+
+/* Steps (a repeated radius) and point masses inside elements; the errors of the table splitting. */
+static void test_steps(ab_ctx *ctx) {
+  /* root at 1 m, tip 11 m; mass 10 kg/m up to 4 m, 4 kg/m beyond (a step at r = 4 m), EI steps too */
+  static const double R[4] = {1.0, 4.0, 4.0, 11.0}, mass[4] = {10.0, 10.0, 4.0, 4.0};
+  static const double EIf[4] = {3e6, 3e6, 1e6, 1e6}, EIl[4] = {2e7, 2e7, 8e6, 8e6}, GJ[4] = {2e5, 2e5, 1e5, 1e5};
+  static const double EA[4] = {1e9, 1e9, 5e8, 5e8}, zero[4] = {0, 0, 0, 0};
+  const double rp = 6.3, Mp = 7.5; /* a point mass inside element 2 of 3 */
+  double M_exact = 0, K_exact = 0;
+  for (int k = 0; k < 3; k += 2) { /* segments [R0, R1] and [R2, R3] */
+    double a = R[k], c = R[k + 1], m = mass[k], r0 = R[0];
+    M_exact += m * (pow(c - r0, 3) - pow(a - r0, 3)) / 3.0;
+    K_exact += m * ((c * c * c - a * a * a) / 3.0 - r0 * (c * c - a * a) / 2.0);
+  }
+  M_exact += Mp * (rp - R[0]) * (rp - R[0]);
+  K_exact += Mp * rp * (rp - R[0]);
+  for (int el = 0; el < 2; el++) {
+    bf_model f;
+    ab_beam_opts o;
+    ab_beam *b = NULL;
+    bf_uniform(&f, 1.0, 10.0, 1, 1, 1, 1, 1, 0, 0, 3);
+    f.m.sections.n = 4;
+    bf_col(&f, AB_INPUT_COL_R, R);
+    bf_col(&f, AB_INPUT_COL_MASS, mass);
+    bf_col(&f, AB_INPUT_COL_EI_FLAP, EIf);
+    bf_col(&f, AB_INPUT_COL_EI_LAG, EIl);
+    bf_col(&f, AB_INPUT_COL_GJ, GJ);
+    bf_col(&f, AB_INPUT_COL_EA, EA);
+    bf_col(&f, AB_INPUT_COL_I_FLAP, zero);
+    bf_col(&f, AB_INPUT_COL_I_LAG, zero);
+    f.m.n_point_masses = 1;
+    f.pm[0] = (ab_input_point_mass){rp, Mp, 0, 0, 0, 0, AB_SRCLOC_NONE};
+    f.m.root.type = AB_INPUT_ROOT_HINGED; /* the rigid rotation is admissible */
+    ab_beam_opts_default(&o);
+    o.element = (ab_beam_element)el;
+    ab_ctx_clear(ctx);
+    if (ab_beam_create(ctx, &f.m, &o, &b) == AB_OK) {
+      double *x = calloc((size_t)ab_beam_n_dof(b), sizeof *x), xm, xk;
+      ab_beam_summary sm;
+      rigid_rotation(b, 1.0, x);
+      xm = ab_fem_matrix_inner(ab_beam_M(b), x, x);
+      xk = ab_fem_matrix_inner(ab_beam_Komega(b), x, x);
+      /* exact integrals of the stepped table: round-off only (1e-12) */
+      AB_TEST_REL(xm, M_exact, 1e-12, "step at 4 m inside element 1 of 3: rigid-rotation mass = int m (r - r0)^2");
+      AB_TEST_REL(xk, K_exact, 1e-12, "step inside an element: rigid-rotation centrifugal stiffness = int T dr");
+      AB_TEST_CHECK(ab_beam_summary_get(ctx, b, &sm) == AB_OK, "summary of the stepped blade");
+      AB_TEST_REL(sm.mass, 10.0 * 3.0 + 4.0 * 7.0 + Mp, 1e-14, "summary mass with the step");
+      printf("stepped table (%s): x'Mx %.15g (exact %.15g), x'Kw x %.15g (exact %.15g)\n",
+             ab_beam_element_name(o.element), xm, M_exact, xk, K_exact);
+      free(x);
+    } else
+      AB_TEST_CHECK(0, "stepped table accepted (%s)", ab_ctx_error_count(ctx) ? ab_ctx_error_get(ctx, 0)->msg : "");
+    ab_beam_destroy(&b);
+  }
+
+  { /* a step between equal values is no step: the same matrices (frequencies) as the plain table */
+    static const double R3[3] = {1.0, 4.0, 11.0}, R4[4] = {1.0, 4.0, 4.0, 11.0};
+    double w[2][4];
+    for (int v = 0; v < 2; v++) {
+      bf_model f;
+      ab_beam *b = NULL;
+      bf_uniform(&f, 1.0, 10.0, 5.0, 1e6, 1e8, 1e6, 1e12, 0.0, 1e-3, 5);
+      f.m.sections.n = v ? 4 : 3;
+      {
+        double c[6][4];
+        int cols[6] = {AB_INPUT_COL_MASS, AB_INPUT_COL_EI_FLAP, AB_INPUT_COL_EI_LAG,
+                       AB_INPUT_COL_GJ,   AB_INPUT_COL_EA,      AB_INPUT_COL_I_LAG};
+        for (int k = 0; k < 6; k++)
+          for (int i = 0; i < 4; i++) c[k][i] = f.col[cols[k]][0];
+        for (int k = 0; k < 6; k++) bf_col(&f, cols[k], c[k]);
+        bf_col(&f, AB_INPUT_COL_I_FLAP, (const double[4]){0, 0, 0, 0});
+        bf_col(&f, AB_INPUT_COL_R, v ? R4 : R3);
+      }
+      ab_ctx_clear(ctx);
+      if (ab_beam_create(ctx, &f.m, NULL, &b) == AB_OK) {
+        ab_modal_result *r = bf_modes(ctx, b, 6.0, 4);
+        for (int k = 0; k < 4; k++) w[v][k] = r ? r->omega[k] : NAN;
+        ab_modal_result_destroy(&r);
+      }
+      ab_beam_destroy(&b);
+    }
+    for (int k = 0; k < 4; k++) /* same integrals split differently: round-off */
+      AB_TEST_CHECK(fabs(w[1][k] / w[0][k] - 1) < 1e-10, "uniform table with a repeated station = plain table, mode %d: "
+                    "%.12g vs %.12g rad/s", k + 1, w[1][k], w[0][k]);
+  }
+
+  { /* errors: a radius three times; more stations inside one element than the quadrature holds */
+    bf_model f;
+    ab_beam *b = NULL;
+    ab_beam_opts o;
+    static double r40[40], v40[6][40];
+    bf_uniform(&f, 1.0, 10.0, 5.0, 1e6, 1e8, 1e6, 1e12, 0.0, 1e-3, 3);
+    f.m.sections.n = 5;
+    bf_col(&f, AB_INPUT_COL_R, (const double[5]){1.0, 4.0, 4.0, 4.0, 11.0});
+    for (int c = 1; c < AB_INPUT_NCOL; c++)
+      if (f.m.sections.col[c])
+        for (int i = 1; i < 5; i++) f.col[c][i] = f.col[c][0];
+    ab_ctx_clear(ctx);
+    AB_TEST_CHECK(ab_beam_create(ctx, &f.m, NULL, &b) == AB_E_INPUT && !b &&
+                      has_msg(ctx, "section stations must increase: r = 4 m after 4 m (a radius may repeat once, "
+                                   "inside the table, to make a step)"),
+                  "a radius three times: refused (%s)", ab_ctx_error_count(ctx) ? ab_ctx_error_get(ctx, 0)->msg : "");
+    bf_uniform(&f, 1.0, 10.0, 5.0, 1e6, 1e8, 1e6, 1e12, 0.0, 1e-3, 1);
+    for (int i = 0; i < 40; i++) r40[i] = 1.0 + 10.0 * i / 39.0;
+    f.m.sections.n = 40;
+    f.m.sections.col[AB_INPUT_COL_R] = r40;
+    {
+      int cols[6] = {AB_INPUT_COL_MASS, AB_INPUT_COL_EI_FLAP, AB_INPUT_COL_EI_LAG,
+                     AB_INPUT_COL_GJ,   AB_INPUT_COL_EA,      AB_INPUT_COL_I_LAG};
+      for (int k = 0; k < 6; k++) {
+        for (int i = 0; i < 40; i++) v40[k][i] = f.col[cols[k]][0];
+        f.m.sections.col[cols[k]] = v40[k];
+      }
+      f.m.sections.col[AB_INPUT_COL_I_FLAP] = NULL;
+    }
+    for (int el = 0; el < 2; el++) {
+      ab_beam_opts_default(&o);
+      o.element = (ab_beam_element)el;
+      ab_ctx_clear(ctx);
+      AB_TEST_CHECK(ab_beam_create(ctx, &f.m, &o, &b) == AB_E_INPUT && !b &&
+                        has_msg(ctx, "blade element 1 (r = 1 .. 11 m) holds 38 section stations, at most 31 per "
+                                     "element: use more elements (blade.elements or --elements)"),
+                    "40 stations in one element: refused (%s)",
+                    ab_ctx_error_count(ctx) ? ab_ctx_error_get(ctx, 0)->msg : "");
+    }
+    o.n_elements = 2; /* 19 stations per element: fine */
+    ab_ctx_clear(ctx);
+    AB_TEST_CHECK(ab_beam_create(ctx, &f.m, &o, &b) == AB_OK, "40 stations over 2 elements: accepted");
+    ab_beam_destroy(&b);
+    { /* the elements' own guard (the assembler refuses first) */
+      ab_beam_table tab;
+      ab_beam_sec secs[40];
+      ab_beam_elem_in in;
+      ab_beam_elem_out *out = calloc(1, sizeof *out);
+      memset(&in, 0, sizeof in);
+      memset(secs, 0, sizeof secs);
+      for (int i = 0; i < 40; i++)
+        secs[i] = (ab_beam_sec){.m = 5, .EI_flap = 1e6, .EI_lag = 1e8, .GJ = 1e6, .EA = 1e12, .I_lag = 1e-3};
+      tab.n = 40;
+      tab.r = r40;
+      tab.sec = secs;
+      in.r0 = 1.0;
+      in.r1 = 11.0;
+      in.s0 = in.s1 = secs[0];
+      in.n_gauss = 4;
+      in.table = &tab;
+      ab_ctx_clear(ctx);
+      AB_TEST_CHECK(ab_beam_elem_timoshenko(ctx, &in, out) == AB_E_USAGE &&
+                        has_msg(ctx, "beam element [1, 11] m holds 38 section stations, at most 31: use more elements"),
+                    "timoshenko element guard (%s)", ab_ctx_error_count(ctx) ? ab_ctx_error_get(ctx, 0)->msg : "");
+      ab_ctx_clear(ctx);
+      AB_TEST_CHECK(ab_beam_elem_flt(ctx, &in, out) == AB_E_USAGE &&
+                        has_msg(ctx, "flt element [1, 11] m holds 38 section stations, at most 31: use more elements"),
+                    "flt element guard (%s)", ab_ctx_error_count(ctx) ? ab_ctx_error_get(ctx, 0)->msg : "");
+      free(out);
+    }
+  }
+}
+
 static ab_input_model *load(ab_ctx *ctx, const char *path) {
   ab_input_model *m = NULL;
   if (ab_input_model_read(ctx, path, &m) != AB_OK)
@@ -187,6 +369,8 @@ int main(void) {
   ab_ctx *ctx = NULL;
   ab_input_model *t01 = NULL, *nrel = NULL;
   if (ab_ctx_create(&ctx) != AB_OK) return 1;
+  test_steps(ctx);
+  ab_ctx_clear(ctx);
   t01 = load(ctx, AB_REFERENCE_DIR "/bmodes/Test01_nonunif_blade.bmi");
   nrel = load(ctx, AB_EXAMPLES_DIR "/nrel5mw.yaml");
   if (t01) {
