@@ -19,7 +19,6 @@ passed = failed = xfailed = 0
 
 # case name -> short description of the open bug (docs/reliability.md "Open findings")
 KNOWN = {
-    "zero-stiffness span, coriolis": "exits 0 with zero-frequency lag/axial modes (damping -1) for a numerically singular K",
 }
 
 
@@ -99,6 +98,14 @@ zs = model("zero_span.yaml", BLADE % ("zero-stiffness span", sections(
     [good, [2.0] + good[1:], span(2.01, 1e-12), span(3.0, 1e-12), [3.01] + good[1:], [5.0] + good[1:]])))
 fault("zero-stiffness span (timoshenko)", ["modes", zs, "--rpm", "0", "--modes", "4"], ["singular"])
 fault("zero-stiffness span, coriolis", ["modes", zs, "--rpm", "300", "--modes", "4", "--coriolis"], ["singular"])
+# a zero-stiffness span is a modelling error whatever the rotor speed (lead's decision, issue 8): turning, on either
+# path, the structural check of the blade at rest runs first and gives the message of the solve at rest, word for word
+fault("zero-stiffness span, 300 rpm", ["modes", zs, "--rpm", "300", "--modes", "4"], ["singular"])
+rest = run(["modes", zs, "--rpm", "0", "--modes", "4"])[2]
+for extra in (["--rpm", "300"], ["--rpm", "300", "--coriolis"], ["--rpm", "0", "--coriolis"]):
+    err = run(["modes", zs, "--modes", "4"] + extra)[2]
+    check(err == rest and "the stiffness is singular: mode 1 (1A) has zero frequency although the root is clamped" in err,
+          "zero-stiffness span %s: the message of the solve at rest (got: %s)" % (" ".join(extra), err.strip()[:300]))
 zs300 = model("zero_span_flt.yaml", BLADE % ("zero-stiffness span", sections(
     [good, [2.0] + good[1:], span(2.01, 1e-300), span(3.0, 1e-300), [3.01] + good[1:], [5.0] + good[1:]])))
 fault("zero-stiffness span (flt)", ["modes", zs, "--rpm", "0", "--modes", "4", "--element", "flt"], ["singular"])
