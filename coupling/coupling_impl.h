@@ -54,6 +54,11 @@ struct ab_coupling_rotor {
    * cleared by every rhs call, set_*, state_set, init and a history reset */
   int eval_ok;
   int hstale; /* AB_COUPLING_INPUT_REFRESH: an input changed since the newest history entry was evaluated */
+  /* load-recovery points in modal form (root loads by force summation without a loop over the points):
+   * lqP[(3 a + b) n^2 + k + i n] = sum_j dm_j U_a,j[k] U_b,j[i] (a, b = 0 u, 1 v, 2 w), and sum dm, sum dm x,
+   * sum dm x^2 */
+  double *lqP;
+  double lq_m, lq_s1, lq_s2;
 };
 
 /* Forget the multistep history and the evaluation cache (after a change of state; ab_coupling_rotor_restart). */

@@ -64,6 +64,7 @@ void ab_coupling_rotor_destroy(ab_coupling_rotor **rotor) {
   ab_free(r->st_w);
   ab_free(r->st_v);
   ab_free(r->hubv);
+  ab_free(r->lqP);
   ab_free(r);
   *rotor = NULL;
 }
@@ -122,8 +123,21 @@ static void hub_vectors(ab_coupling_rotor *r) {
   const int n = r->n;
   double *Au = r->hubv, *Av = Au + n, *Aw = Av + n, *Bu = Aw + n, *Bv = Bu + n, *Bw = Bv + n;
   for (int i = 0; i < 6 * n; i++) r->hubv[i] = 0.0;
+  const size_t nn = (size_t)n * (size_t)n;
+  for (size_t i = 0; i < 9 * nn; i++) r->lqP[i] = 0.0;
+  r->lq_m = r->lq_s1 = r->lq_s2 = 0.0;
   for (int j = 0; j < red->n_lq; j++) {
     const double dm = red->lq_dm[j], x = red->lq_r[j];
+    const double *U[3] = {red->lq_u + (size_t)j * n, red->lq_v + (size_t)j * n, red->lq_w + (size_t)j * n};
+    r->lq_m += dm;
+    r->lq_s1 += dm * x;
+    r->lq_s2 += dm * x * x;
+    for (int a = 0; a < 3; a++)
+      for (int b = 0; b < 3; b++) {
+        double *P = r->lqP + (size_t)(3 * a + b) * nn;
+        for (int i = 0; i < n; i++)
+          for (int k = 0; k < n; k++) P[k + (size_t)i * n] += dm * U[a][k] * U[b][i];
+      }
     for (int i = 0; i < n; i++) {
       const size_t at = (size_t)j * (size_t)n + (size_t)i;
       Au[i] += dm * red->lq_u[at];
@@ -379,6 +393,7 @@ ab_status ab_coupling_rotor_create(ab_ctx *ctx, const ab_input_model *model, con
   AB_ALLOC(r->st_w, nbs);
   AB_ALLOC(r->st_v, nbs);
   AB_ALLOC(r->hubv, 6 * (size_t)r->n);
+  AB_ALLOC(r->lqP, 9 * nn);
   update_matrices(r);
   hub_vectors(r);
   r->integ = choose_integrator(r);
@@ -863,6 +878,12 @@ static void mass_point_force(const ab_coupling_rotor *r, int j, const double *q,
   pos[2] = w;
 }
 
+static double dot_n(int n, const double *a, const double *b) {
+  double s = 0.0;
+  for (int i = 0; i < n; i++) s += a[i] * b[i];
+  return s;
+}
+
 /* Loads of blade b on the hub at its root point, blade frame (needs a preceding rhs evaluation). */
 static void root_loads(const ab_coupling_rotor *r, int b, double psib, double out[6]) {
   const ab_modal_reduced *red = r->red;
@@ -883,15 +904,51 @@ static void root_loads(const ab_coupling_rotor *r, int b, double psib, double ou
   }
   hub_terms t;
   blade_hub_terms(r, psib, &t);
-  for (int j = 0; j < red->n_lq; j++) {
-    double f[3], p[3];
-    mass_point_force(r, j, q, qd, qdd, &t, f, p);
-    p[0] -= e;
-    for (int d = 0; d < 3; d++) F[d] += f[d];
-    M[0] += p[1] * f[2] - p[2] * f[1];
-    M[1] += p[2] * f[0] - p[0] * f[2];
-    M[2] += p[0] * f[1] - p[1] * f[0];
+  /* the d'Alembert forces of the load-recovery points (mass_point_force) summed in modal form: linear terms through
+   * A_a = sum dm U_a, B_a = sum dm x U_a (hubv), the products of two deflections through z_ab = P_ab^T q, so that
+   * sum_j dm (U_a,j . q)(U_b,j . y) = z_ab . y (hub_direct keeps the point-by-point sum as the check) */
+  const double W = r->Omega, W2 = W * W, m = r->lq_m, S1 = r->lq_s1, S2 = r->lq_s2;
+  const double *Au = r->hubv, *Av = Au + n, *Aw = Av + n, *Bu = Aw + n, *Bv = Bu + n, *Bw = Bv + n;
+  const size_t nn = (size_t)n * (size_t)n;
+  double z[9][64];
+  for (int ab = 0; ab < 9; ab++) {
+    if (ab == 8) continue; /* ww: not needed */
+    const double *P = r->lqP + (size_t)ab * nn;
+    for (int i = 0; i < n; i++) {
+      double acc = 0.0;
+      for (int k = 0; k < n; k++) acc += q[k] * P[k + (size_t)i * n];
+      z[ab][i] = acc;
+    }
   }
+#define AB_DOT(a, y) dot_n(n, a, y)
+  enum { UU = 0, UV = 1, UW = 2, VU = 3, VV = 4, VW = 5, WU = 6, WV = 7 };
+  const double c2 = t.wdy - 2.0 * W * t.wbx, *ex = t.ex;
+  const double Auq = AB_DOT(Au, q), Avq = AB_DOT(Av, q), Awq = AB_DOT(Aw, q);
+  const double Buq = AB_DOT(Bu, q), Bvq = AB_DOT(Bv, q), Bwq = AB_DOT(Bw, q);
+  const double Auqd = AB_DOT(Au, qd), Avqd = AB_DOT(Av, qd), Buqd = AB_DOT(Bu, qd);
+  const double Auqdd = AB_DOT(Au, qdd), Avqdd = AB_DOT(Av, qdd), Awqdd = AB_DOT(Aw, qdd);
+  const double Bvqdd = AB_DOT(Bv, qdd), Bwqdd = AB_DOT(Bw, qdd);
+  F[0] += W2 * (S1 + Auq) + 2.0 * W * Avqd - Auqdd - ex[0] * m + 2.0 * W * t.wbz * S1;
+  F[1] += W2 * Avq - 2.0 * W * Auqd - Avqdd - ex[1] * m - t.wdz * S1;
+  F[2] += -Awqdd - ex[2] * m + c2 * S1;
+  /* M0 = sum (v f2 - w f1) */
+  const double vf2 = -AB_DOT(z[VW], qdd) - ex[2] * Avq + c2 * Bvq;
+  const double wf1 = W2 * AB_DOT(z[WV], q) - 2.0 * W * AB_DOT(z[WU], qd) - AB_DOT(z[WV], qdd) - ex[1] * Awq - t.wdz * Bwq;
+  /* M1 = sum (w f0 - p0 f2), p0 = x - e + u */
+  const double wf0 = W2 * (Bwq + AB_DOT(z[WU], q)) + 2.0 * W * AB_DOT(z[WV], qd) - AB_DOT(z[WU], qdd) - ex[0] * Awq +
+                     2.0 * W * t.wbz * Bwq;
+  const double p0f2 = -(Bwqdd - e * Awqdd) - ex[2] * (S1 - e * m) + c2 * (S2 - e * S1) - AB_DOT(z[UW], qdd) -
+                      ex[2] * Auq + c2 * Buq;
+  /* M2 = sum (p0 f1 - v f0) */
+  const double p0f1 = W2 * (Bvq - e * Avq) - 2.0 * W * (Buqd - e * Auqd) - (Bvqdd - e * Avqdd) - ex[1] * (S1 - e * m) -
+                      t.wdz * (S2 - e * S1) + W2 * AB_DOT(z[UV], q) - 2.0 * W * AB_DOT(z[UU], qd) - AB_DOT(z[UV], qdd) -
+                      ex[1] * Auq - t.wdz * Buq;
+  const double vf0 = W2 * (Bvq + AB_DOT(z[VU], q)) + 2.0 * W * AB_DOT(z[VV], qd) - AB_DOT(z[VU], qdd) - ex[0] * Avq +
+                     2.0 * W * t.wbz * Bvq;
+#undef AB_DOT
+  M[0] += vf2 - wf1;
+  M[1] += wf0 - p0f2;
+  M[2] += p0f1 - vf0;
   for (int d = 0; d < 3; d++) {
     out[d] = F[d];
     out[3 + d] = M[d];

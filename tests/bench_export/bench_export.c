@@ -1,13 +1,26 @@
 /* Benchmark: one runtime step of the examples/ghm.yaml export (4 blades, 8 modes, 20 stations, Peters-HaQuang;
- * issue 7 target: under 15 us on one core). The export is written to a temporary JSON file, loaded with
- * ab_coupling_runtime_load and stepped as a simulator would: set controls, step, get the hub loads.
- * Prints the CPU time per step (the one-core figure: the machine is shared) as the best of 5 runs of
- * `bench_export [STEPS]` steps (default 20000), and the wall time.
- * For an instruction count: valgrind --tool=callgrind ./bench_export 2000  (then divide Ir by the steps).
+ * issue 7 target: under 15 us on one core). The export is written to a temporary JSON file and loaded with
+ * ab_coupling_runtime_load; each case is stepped as a simulator would and timed in CPU time per step (the one-core
+ * figure: the machine is shared), best of 5 runs of STEPS steps, with the wall time of that run:
+ *   const        constant controls: step
+ *   set          set_controls + set_hub every step, then step (input_history KEEP, the default)
+ *   set_refresh  the same with input_history REFRESH (newest derivative re-evaluated at the new input)
+ *   set_restart  the same with input_history RESTART (every set restarts ABM4 with an RK4 step: the old behaviour)
+ *   frame        set_controls + set_hub + step + get (hub loads): a simulator frame, KEEP
+ *   frame_sgs    set_controls + set_hub + get + step: the frame in the other order, REFRESH (get's evaluation
+ *                serves the refresh)
+ *   get          get after step (cached evaluation) and get after a set (one evaluation), per call
+ * Usage: bench_export [STEPS [CASE]] (default 20000 steps, all cases). Instructions per step: run one case under
+ * callgrind at two step counts and difference the totals (the load cancels):
+ *   valgrind --tool=callgrind --callgrind-out-file=/dev/null bench_export 1000 set 2>&1 | grep refs
+ *   valgrind --tool=callgrind --callgrind-out-file=/dev/null bench_export 3000 set 2>&1 | grep refs
+ *   -> (I refs(3000) - I refs(1000)) / 2000 / (the 5 repetitions) instructions per step.
  * SPDX-License-Identifier: GPL-2.0-or-later */
 #define _POSIX_C_SOURCE 200809L
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -19,60 +32,123 @@ static double clock_s(clockid_t id) {
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+enum { C_CONST, C_SET, C_SET_REFRESH, C_SET_RESTART, C_FRAME, C_FRAME_SGS, C_GET, C_N };
+static const char *const case_name[C_N] = {"const", "set", "set_refresh", "set_restart", "frame", "frame_sgs", "get"};
+static const char *const case_what[C_N] = {
+    "constant controls: step",
+    "set_controls + set_hub every step, then step (KEEP)",
+    "set_controls + set_hub every step, then step (REFRESH)",
+    "set_controls + set_hub every step, then step (RESTART)",
+    "frame set + step + get (KEEP)",
+    "frame set + get + step (REFRESH)",
+    "get after step (cached)"};
+
+/* one timed run of a case: CPU and wall seconds per step */
+static int run_case(ab_ctx *ctx, ab_coupling_runtime *rt, int c, long steps, double *cpu, double *wall,
+                    double *cpu2, double *sink) {
+  ab_coupling_controls c0, cc;
+  ab_coupling_hub h;
+  ab_coupling_output out;
+  memset(&h, 0, sizeof h);
+  ab_coupling_runtime_get_controls(rt, &c0);
+  cc = c0;
+  *cpu2 = 0.0;
+  const double w0 = clock_s(CLOCK_MONOTONIC), t0 = clock_s(CLOCK_PROCESS_CPUTIME_ID);
+  for (long s = 0; s < steps; s++) {
+    if (c != C_CONST && c != C_GET) {
+      /* a pilot's input and a hub pitch rate, new every frame */
+      const double x = 1e-3 * (double)(s % 64);
+      cc.collective = c0.collective + 0.5 * x * (3.14159265358979 / 180.0);
+      h.rate[1] = 0.01 * x;
+      ab_coupling_runtime_set_controls(rt, &cc);
+      ab_coupling_runtime_set_hub(rt, &h);
+    }
+    if (c == C_FRAME_SGS) {
+      if (ab_coupling_runtime_get(ctx, rt, &out) != AB_OK) return 0;
+      *sink += out.hub_fixed[2];
+    }
+    if (ab_coupling_runtime_step(ctx, rt) != AB_OK) return 0;
+    if (c == C_FRAME || c == C_GET) {
+      if (ab_coupling_runtime_get(ctx, rt, &out) != AB_OK) return 0;
+      *sink += out.hub_fixed[2];
+    }
+  }
+  const double t1 = clock_s(CLOCK_PROCESS_CPUTIME_ID);
+  *cpu = (t1 - t0) / (double)steps;
+  *wall = (clock_s(CLOCK_MONOTONIC) - w0) / (double)steps;
+  if (c == C_GET) {
+    /* get alone: cached (repeated after the last step) and after a set (one evaluation each) */
+    const long n = steps / 10 > 0 ? steps / 10 : 1;
+    const double g0 = clock_s(CLOCK_PROCESS_CPUTIME_ID);
+    for (long s = 0; s < n; s++) {
+      if (ab_coupling_runtime_get(ctx, rt, &out) != AB_OK) return 0;
+      *sink += out.hub_fixed[2];
+    }
+    const double g1 = clock_s(CLOCK_PROCESS_CPUTIME_ID);
+    for (long s = 0; s < n; s++) {
+      ab_coupling_runtime_set_controls(rt, &c0);
+      if (ab_coupling_runtime_get(ctx, rt, &out) != AB_OK) return 0;
+      *sink += out.hub_fixed[2];
+    }
+    const double g2 = clock_s(CLOCK_PROCESS_CPUTIME_ID);
+    *cpu = (g1 - g0) / (double)n;
+    *cpu2 = (g2 - g1) / (double)n;
+  }
+  ab_coupling_runtime_set_controls(rt, &c0);
+  ab_coupling_runtime_set_hub(rt, NULL);
+  return 1;
+}
+
 int main(int argc, char **argv) {
   ab_ctx *ctx = NULL;
   ab_input_model *model = NULL;
-  ab_coupling_runtime *rt = NULL;
+  ab_coupling_runtime *rt[3] = {NULL, NULL, NULL}; /* KEEP, REFRESH, RESTART */
   ab_coupling_export_opts eo;
-  ab_coupling_output out;
   char path[] = "/tmp/bench_export_XXXXXX";
   const long steps = argc > 1 ? atol(argv[1]) : 20000;
+  const char *only = argc > 2 ? argv[2] : NULL;
   int rc = 1;
+  double sink = 0.0;
   ab_ctx_create(&ctx);
   ab_coupling_export_opts_default(&eo);
   eo.format = AB_COUPLING_EXPORT_JSON;
   int fd = mkstemp(path);
-  if (fd < 0) goto done;
+  if (fd < 0 || steps < 10) goto done;
   close(fd);
   if (ab_input_model_read(ctx, AB_EXAMPLES_DIR "/ghm.yaml", &model) != AB_OK) goto done;
   if (ab_coupling_export_write(ctx, model, &eo, path, NULL) != AB_OK) goto done;
-  if (ab_coupling_runtime_load(ctx, path, NULL, &rt) != AB_OK) goto done;
-  ab_coupling_controls c;
-  ab_coupling_runtime_get_controls(rt, &c);
-  const double coll = c.collective;
-  double best = 1e30, best_get = 1e30, best_ctl = 1e30, wall = 0.0, sink = 0.0;
-  for (int rep = 0; rep < 5; rep++) {
-    /* controls changed every step (a pilot in the loop) */
-    const double d0 = clock_s(CLOCK_PROCESS_CPUTIME_ID);
-    for (long s = 0; s < steps / 4; s++) {
-      c.collective = coll + 1e-3 * (double)(s & 1);
-      ab_coupling_runtime_set_controls(rt, &c);
-      if (ab_coupling_runtime_step(ctx, rt) != AB_OK) goto done;
-    }
-    const double per_ctl = (clock_s(CLOCK_PROCESS_CPUTIME_ID) - d0) / (double)(steps / 4);
-    if (per_ctl < best_ctl) best_ctl = per_ctl;
-    /* constant controls */
-    c.collective = coll;
-    ab_coupling_runtime_set_controls(rt, &c);
-    const double w0 = clock_s(CLOCK_MONOTONIC), c0 = clock_s(CLOCK_PROCESS_CPUTIME_ID);
-    for (long s = 0; s < steps; s++)
-      if (ab_coupling_runtime_step(ctx, rt) != AB_OK) goto done;
-    const double c1 = clock_s(CLOCK_PROCESS_CPUTIME_ID);
-    for (long s = 0; s < steps / 10; s++) {
-      if (ab_coupling_runtime_get(ctx, rt, &out) != AB_OK) goto done;
-      sink += out.hub_fixed[2];
-    }
-    const double c2 = clock_s(CLOCK_PROCESS_CPUTIME_ID);
-    const double per = (c1 - c0) / (double)steps, per_get = (c2 - c1) / (double)(steps / 10);
-    if (per < best) best = per, wall = (clock_s(CLOCK_MONOTONIC) - w0 - (c2 - c1)) / (double)steps;
-    if (per_get < best_get) best_get = per_get;
+  for (int p = 0; p < 3; p++) {
+    ab_coupling_runtime_opts ro;
+    ab_coupling_runtime_opts_default(&ro);
+    ro.input_history = p == 0 ? AB_COUPLING_INPUT_KEEP : (p == 1 ? AB_COUPLING_INPUT_REFRESH : AB_COUPLING_INPUT_RESTART);
+    if (ab_coupling_runtime_load(ctx, path, &ro, &rt[p]) != AB_OK) goto done;
   }
-  printf(
-      "runtime step (ghm: 4 blades, 8 modes, 20 stations, peters-haquang): %.2f us CPU per step (best of 5 x %ld), "
-      "wall %.2f us; with the controls changed every step %.2f us; get (hub loads) %.2f us; target < 15 us per "
-      "step: %s  [%g]\n",
-      1e6 * best, steps, 1e6 * wall, 1e6 * best_ctl, 1e6 * best_get, 1e6 * best < 15.0 ? "met" : "NOT met",
-      sink != 0.0 ? 1.0 : 0.0);
+  printf("runtime per step, ghm export (4 blades, 8 modes, 20 stations, peters-haquang, %s), CPU time best of 5 x %ld "
+         "steps (wall of that run):\n",
+         ab_coupling_integrator_name(ab_coupling_rotor_integrator(ab_coupling_runtime_rotor(rt[0]))), steps);
+  double best_const = INFINITY, best_frame = INFINITY;
+  for (int c = 0; c < C_N; c++) {
+    if (only && strcmp(only, case_name[c]) != 0) continue;
+    ab_coupling_runtime *r = rt[c == C_SET_REFRESH || c == C_FRAME_SGS ? 1 : (c == C_SET_RESTART ? 2 : 0)];
+    double best = INFINITY, best_wall = 0.0, best2 = INFINITY;
+    for (int rep = 0; rep < 5; rep++) {
+      double cpu, wall, cpu2;
+      if (!run_case(ctx, r, c, steps, &cpu, &wall, &cpu2, &sink)) goto done;
+      if (cpu < best) best = cpu, best_wall = wall;
+      if (cpu2 < best2) best2 = cpu2;
+    }
+    if (c == C_GET)
+      printf("  %-12s %-56s %6.2f us per call; get after a set (one evaluation) %.2f us\n", case_name[c], case_what[c],
+             1e6 * best, 1e6 * best2);
+    else
+      printf("  %-12s %-56s %6.2f us CPU (wall %.2f us)\n", case_name[c], case_what[c], 1e6 * best, 1e6 * best_wall);
+    if (c == C_CONST) best_const = best;
+    if (c == C_FRAME) best_frame = best;
+  }
+  if (!only)
+    printf("target < 15 us per step: constant controls %s, simulator frame (set + step + get) %s  [%g]\n",
+           1e6 * best_const < 15.0 ? "met" : "NOT met", 1e6 * best_frame < 15.0 ? "met" : "NOT met",
+           sink != 0.0 ? 1.0 : 0.0);
   rc = 0;
 done:
   if (rc) {
@@ -83,7 +159,7 @@ done:
     }
   }
   if (fd >= 0) remove(path);
-  ab_coupling_runtime_destroy(&rt);
+  for (int p = 0; p < 3; p++) ab_coupling_runtime_destroy(&rt[p]);
   ab_input_model_destroy(&model);
   ab_ctx_destroy(&ctx);
   return rc;
