@@ -404,6 +404,26 @@ int main(void) {
        1T -0.02 %). What is left is BModes's own section model (docs/bmodes.md): no bending rotary inertia, the
        c.g. offset taken from the beam axis, not the shear centre. The Gauss scheme on the same mesh is the
        table-defined blade, 1.8-5.2 % above the peer; the nodal scheme (the earlier one) 2.8-9.8 %. */
+    { /* BModes v1.03's own certification output of this section file at 120 rpm (old-NWTC/BModes
+         CertTest/TestFiles/Test01_nonunif_blade.out, published with BModes): 2.2119 Hz (lag-dominated), 2.7626 Hz
+         (flap). Midpoint sampling reproduces the two to 0.3 % (measured -0.07 %, -0.02 %); its higher modes are
+         torsion-dominated at 5.15 and 6.10 Hz, which neither v3.00 (pybmodes: 1T 10.25 Hz at 60 rpm) nor we
+         reproduce, so only the first two are checked */
+      double w0 = t01->rotor.omega, g[3][NMODES];
+      char l3[NMODES][8];
+      t01->rotor.omega = 120.0 * M_PI / 30.0;
+      for (int s = 0; s < 3; s++) {
+        if (freqs(ctx, t01, 0, AB_BEAM_FLT, s, g[s], l3)) continue;
+        printf("Test01 flt, file mesh, 120 rpm, %-8s:", scheme_name[s]);
+        for (int k = 0; k < 3; k++) printf(" %s %.4f", l3[k], g[s][k]);
+        printf(" Hz (BModes v1.03: 2.2119, 2.7626)\n");
+        if (s == SCHEME_MIDPOINT)
+          AB_TEST_CHECK(fabs(g[s][0] / 2.2119 - 1) < 3e-3 && fabs(g[s][1] / 2.7626 - 1) < 3e-3,
+                        "Test01 at 120 rpm, midpoint sampling vs BModes v1.03: %.4f, %.4f vs 2.2119, 2.7626 Hz",
+                        g[s][0], g[s][1]);
+      }
+      t01->rotor.omega = w0;
+    }
     for (int k = 0; k < NMODES; k++)
       AB_TEST_CHECK(fabs(f[SCHEME_MIDPOINT][k] / peer[k] - 1) < 5e-3, "Test01 midpoint sampling vs pybmodes, %s: %.4f vs %.4f Hz",
                     lab[k], f[SCHEME_MIDPOINT][k], peer[k]);
