@@ -5,14 +5,15 @@
  *
  * Mesh: uniform from the root (clamp or hinge at root.offset) to the tip (rotor.radius) with
  * opts->n_elements or model->n_elements elements, or the model's explicit nodes. Section properties are
- * interpolated linearly from the section table at the nodes and vary linearly inside each element: a
- * property kink (a table station) inside an element is approximated by the chord between the element's
- * end values (refine the mesh or put nodes at the stations with `nodes:` to resolve it).
+ * evaluated from the section table (linear between stations; a repeated radius is a step) at every
+ * quadrature point of every element: the elements split themselves at the stations inside them
+ * (beam/quad.c), so kinks and steps inside an element are integrated exactly, as is the centrifugal
+ * tension (exact integral of m s over the table).
  * Per-direction factors of the structure block: f_flap multiplies EI_flap and GA_flap, f_lag EI_lag and
  * GA_lag, f_torsion GJ, f_axial EA, f_mass m, I_flap, I_lag and the point masses (mass and inertias),
  * f_damping the lag damper. H is applied by the caller (K = H Ke + Omega^2 Komega); root springs are
  * part of Ke (scaled by H, not by the per-direction factors).
- * Centrifugal tension (per Omega^2) at the outboard node of element e: T1 = int_{r1}^{R} m s ds +
+ * Centrifugal tension (per Omega^2) at the outboard node of element e: T1 = int_{r1}^{R} m s ds (table) +
  * sum of M_p r_p over point masses at r_p >= r1 (s from the rotor centre, so the root offset counts).
  * A point mass strictly inside an element adds the step M_p r_p on [r0, r_p] to the element's tension
  * through its own geometric-stiffness term (slopes from the element's shape functions).

@@ -30,7 +30,8 @@
  * v lag (positive lead), w flap (positive up), phi nose-up; Omega about the rotor axis
  * n = (sin beta_p, 0, cos beta_p) in blade axes (beta_p = precone).
  *
- * Section model (all terms per unit length; everything linear between the end sections)
+ * Section model (all terms per unit length; evaluated from the section table at every quadrature point,
+ * beam/quad.c, or linear between the end sections for an element built without a table)
  *   theta     principal elastic axes angle; the tension-centre and shear-centre offsets e_tc, e_sc lie
  *             along c = (cos theta, sin theta) in (y, z);
  *   theta_I   principal mass axes angle: the centre of mass lies at e_cg along c_I = (cos theta_I,
@@ -65,7 +66,9 @@
  * expansion of the rotation sequence; the sympy script is tests/beam_flt/derive_flt.py).
  *
  * Quadrature: Gauss-Legendre with max(n_gauss, 4) points (4 integrate the mass, stiffness and the cubic
- * tension times v'^2 exactly for linear properties and constant theta), at most 8.
+ * tension times v'^2 exactly for linear properties and constant theta), at most 8, on each sub-interval
+ * between the section-table stations inside the element (ab_beam_quad), so kinks and steps of the table are
+ * integrated exactly too; tau is the exact integral of the table's m s.
  * Not modelled: pretwist-rate couplings (EA kA2 theta' u' phi', EB1 theta'^2 phi' of [HD]), warping,
  * the cos^2 beta_p reduction of the tension by precone (tau follows the beam_impl.h contract).
  */

@@ -51,12 +51,18 @@
  * all offsets are re-measured from it (e_A = e_tc - e_sc, first and second mass moments moved to it),
  * exactly as flt.c does; _interp returns reference-axis values. For e_sc = 0 nothing changes.
  *
- * Quadrature: Gauss-Legendre with in->n_gauss points (2..8; the assembler's default is 4). The sections
- * are evaluated at these points only: the flexibility integrals on [0, x] that give the shape functions
- * use spectral integration of the interpolant through the same points (exact for uniform sections, whose
+ * Quadrature: Gauss-Legendre with in->n_gauss points (2..8; the assembler's default is 4) on each
+ * sub-interval of the element between the section-table stations inside it (ab_beam_quad, beam/quad.c), so
+ * every property is evaluated from the table at the points and kinks or steps of the table fall on
+ * sub-interval ends. The sections are evaluated at these points only: the flexibility integrals on [0, x]
+ * that give the shape functions use spectral integration of the interpolant through the points of each
+ * sub-interval (whole sub-intervals below x by their Gauss weights; exact for uniform sections, whose
  * integrands are linear in s). 4 points integrate the uniform-section mass (degree 6) and the geometric
  * stiffness with linear mass (cubic tension x quartic slope products, degree 7) exactly; on a twisted,
  * tapered blade 4 and 8 points agree to 5e-8 in the first 10 frequencies (tests/beam/test_beam_assembly.c).
+ * The compliance 1/EI of a steeply tapered interval is not polynomial: on BModes Test01 (EI falling 6.5x over
+ * the first 0.7 m) the 4-point rule leaves ~1e-5 in the lag frequencies until the mesh splits that interval
+ * (8 points: 7e-8; tests/beam/test_beam_gauss.c).
  * Convergence: eigenvalue error O(h^4) shear-rigid, O(h^2) shear-flexible (constant shear strain per
  * element), see tests/beam/test_beam_timoshenko.c.
  */
