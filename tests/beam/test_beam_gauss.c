@@ -424,6 +424,20 @@ int main(void) {
       }
       t01->rotor.omega = w0;
     }
+    { /* midpoint sampling is a consistent discretisation of the same table: refined, it meets ours. 120 uniform
+         elements: the midpoint rule's O(h^2) error, measured <= 0.14 % (2L); tolerance 0.3 % */
+      double gm[NMODES], gg[NMODES];
+      char l4[NMODES][8];
+      if (!freqs(ctx, t01, 120, AB_BEAM_FLT, SCHEME_MIDPOINT, gm, l4) &&
+          !freqs(ctx, t01, 120, AB_BEAM_FLT, SCHEME_GAUSS, gg, l4)) {
+        printf("Test01 flt, 120 elements, midpoint vs gauss:");
+        for (int k = 0; k < NMODES; k++) printf(" %s %.4f/%.4f", l4[k], gm[k], gg[k]);
+        printf(" Hz\n");
+        for (int k = 0; k < NMODES; k++)
+          AB_TEST_CHECK(fabs(gm[k] / gg[k] - 1) < 3e-3, "Test01, 120 elements: midpoint sampling %.4f meets Gauss %.4f Hz",
+                        gm[k], gg[k]);
+      }
+    }
     for (int k = 0; k < NMODES; k++)
       AB_TEST_CHECK(fabs(f[SCHEME_MIDPOINT][k] / peer[k] - 1) < 5e-3, "Test01 midpoint sampling vs pybmodes, %s: %.4f vs %.4f Hz",
                     lab[k], f[SCHEME_MIDPOINT][k], peer[k]);
