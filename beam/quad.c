@@ -68,10 +68,10 @@ static int table_interval(const ab_beam_table *t, double r) {
 
 static void sec_lerp(const ab_beam_sec *a, const ab_beam_sec *b, double f, double inv_len, ab_beam_sec *s,
                      ab_beam_sec *ds) {
-#define LIN(x)                                  \
-  do {                                          \
-    s->x = a->x + f * (b->x - a->x);            \
-    if (ds) ds->x = (b->x - a->x) * inv_len;    \
+#define LIN(x)                               \
+  do {                                       \
+    s->x = a->x + f * (b->x - a->x);         \
+    if (ds) ds->x = (b->x - a->x) * inv_len; \
   } while (0)
   LIN(m);
   LIN(EI_flap);

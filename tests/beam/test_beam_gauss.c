@@ -11,11 +11,11 @@
  *              and pybmodes do (pybmodes src/pybmodes/fem/assembly.py compute_element_props: np.interp at
  *              xmid for mass, EI, GJ, EA, inertias, offsets; element.py: twist np.interp at the Gauss points).
  * SPDX-License-Identifier: GPL-2.0-or-later */
+#include <stdlib.h>
+
 #include "ab_test.h"
 #include "beam/beam_fixture.h"
 #include "beam/beam_impl.h"
-
-#include <stdlib.h>
 
 #define NMODES 6
 #define MAXROWS 2048
@@ -280,8 +280,10 @@ static void test_steps(ab_ctx *ctx) {
       ab_beam_destroy(&b);
     }
     for (int k = 0; k < 4; k++) /* same integrals split differently: round-off */
-      AB_TEST_CHECK(fabs(w[1][k] / w[0][k] - 1) < 1e-10, "uniform table with a repeated station = plain table, mode %d: "
-                    "%.12g vs %.12g rad/s", k + 1, w[1][k], w[0][k]);
+      AB_TEST_CHECK(fabs(w[1][k] / w[0][k] - 1) < 1e-10,
+                    "uniform table with a repeated station = plain table, mode %d: "
+                    "%.12g vs %.12g rad/s",
+                    k + 1, w[1][k], w[0][k]);
   }
 
   { /* errors: a radius three times; more stations inside one element than the quadrature holds */
@@ -297,8 +299,9 @@ static void test_steps(ab_ctx *ctx) {
         for (int i = 1; i < 5; i++) f.col[c][i] = f.col[c][0];
     ab_ctx_clear(ctx);
     AB_TEST_CHECK(ab_beam_create(ctx, &f.m, NULL, &b) == AB_E_INPUT && !b &&
-                      has_msg(ctx, "section stations must increase: r = 4 m after 4 m (a radius may repeat once, "
-                                   "inside the table, to make a step)"),
+                      has_msg(ctx,
+                              "section stations must increase: r = 4 m after 4 m (a radius may repeat once, "
+                              "inside the table, to make a step)"),
                   "a radius three times: refused (%s)", ab_ctx_error_count(ctx) ? ab_ctx_error_get(ctx, 0)->msg : "");
     bf_uniform(&f, 1.0, 10.0, 5.0, 1e6, 1e8, 1e6, 1e12, 0.0, 1e-3, 1);
     for (int i = 0; i < 40; i++) r40[i] = 1.0 + 10.0 * i / 39.0;
@@ -318,8 +321,9 @@ static void test_steps(ab_ctx *ctx) {
       o.element = (ab_beam_element)el;
       ab_ctx_clear(ctx);
       AB_TEST_CHECK(ab_beam_create(ctx, &f.m, &o, &b) == AB_E_INPUT && !b &&
-                        has_msg(ctx, "blade element 1 (r = 1 .. 11 m) holds 38 section stations, at most 31 per "
-                                     "element: use more elements (blade.elements or --elements)"),
+                        has_msg(ctx,
+                                "blade element 1 (r = 1 .. 11 m) holds 38 section stations, at most 31 per "
+                                "element: use more elements (blade.elements or --elements)"),
                     "40 stations in one element: refused (%s)",
                     ab_ctx_error_count(ctx) ? ab_ctx_error_get(ctx, 0)->msg : "");
     }
@@ -434,13 +438,14 @@ int main(void) {
         for (int k = 0; k < NMODES; k++) printf(" %s %.4f/%.4f", l4[k], gm[k], gg[k]);
         printf(" Hz\n");
         for (int k = 0; k < NMODES; k++)
-          AB_TEST_CHECK(fabs(gm[k] / gg[k] - 1) < 3e-3, "Test01, 120 elements: midpoint sampling %.4f meets Gauss %.4f Hz",
-                        gm[k], gg[k]);
+          AB_TEST_CHECK(fabs(gm[k] / gg[k] - 1) < 3e-3,
+                        "Test01, 120 elements: midpoint sampling %.4f meets Gauss %.4f Hz", gm[k], gg[k]);
       }
     }
     for (int k = 0; k < NMODES; k++)
-      AB_TEST_CHECK(fabs(f[SCHEME_MIDPOINT][k] / peer[k] - 1) < 5e-3, "Test01 midpoint sampling vs pybmodes, %s: %.4f vs %.4f Hz",
-                    lab[k], f[SCHEME_MIDPOINT][k], peer[k]);
+      AB_TEST_CHECK(fabs(f[SCHEME_MIDPOINT][k] / peer[k] - 1) < 5e-3,
+                    "Test01 midpoint sampling vs pybmodes, %s: %.4f vs %.4f Hz", lab[k], f[SCHEME_MIDPOINT][k],
+                    peer[k]);
   }
   ab_input_model_destroy(&t01);
   ab_input_model_destroy(&nrel);
