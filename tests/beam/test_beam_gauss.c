@@ -11,11 +11,12 @@
  *              and pybmodes do (pybmodes src/pybmodes/fem/assembly.py compute_element_props: np.interp at
  *              xmid for mass, EI, GJ, EA, inertias, offsets; element.py: twist np.interp at the Gauss points).
  * SPDX-License-Identifier: GPL-2.0-or-later */
-#include <stdlib.h>
+#include "ab_test.h" /* first (feature macros) */
 
-#include "ab_test.h"
 #include "beam/beam_fixture.h"
 #include "beam/beam_impl.h"
+
+#include <stdlib.h>
 
 #define NMODES 6
 #define MAXROWS 2048
@@ -108,7 +109,7 @@ static int freqs(ab_ctx *ctx, ab_input_model *m, int nel, ab_beam_element el, in
   if (scheme != SCHEME_GAUSS) alt_make(m, nodes, nn, scheme, &a);
   if (ab_beam_create(ctx, m, &o, &b) == AB_OK && (res = bf_modes(ctx, b, m->rotor.omega, NMODES)) != NULL) {
     for (int k = 0; k < NMODES; k++) {
-      f[k] = res->omega[k] / (2 * M_PI);
+      f[k] = res->omega[k] / (2 * AB_PI);
       snprintf(lab[k], 8, "%s", res->label[k]);
     }
     ok = 0;
@@ -415,7 +416,7 @@ int main(void) {
          reproduce, so only the first two are checked */
       double w0 = t01->rotor.omega, g[3][NMODES];
       char l3[NMODES][8];
-      t01->rotor.omega = 120.0 * M_PI / 30.0;
+      t01->rotor.omega = 120.0 * AB_PI / 30.0;
       for (int s = 0; s < 3; s++) {
         if (freqs(ctx, t01, 0, AB_BEAM_FLT, s, g[s], l3)) continue;
         printf("Test01 flt, file mesh, 120 rpm, %-8s:", scheme_name[s]);
