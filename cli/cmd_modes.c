@@ -94,9 +94,9 @@ cleanup:
 }
 
 /* Zero-frequency modes: a mechanism. Legitimate for an unsprung hinge (rigid modes: a warning); impossible for a
- * clamped root, where it means a singular stiffness (a span with ~zero stiffness or a missing constraint): AB_E_SINGULAR,
- * located at the section table. Rounding puts a true zero eigenvalue at ~ eps max_i K_ii / M_ii: below 10 eps of
- * that scale, omega^2 is zero. */
+ * clamped root, where it means a singular stiffness (a span with ~zero stiffness or a missing constraint):
+ * AB_E_SINGULAR, located at the section table. Rounding puts a true zero eigenvalue at ~ eps max_i K_ii / M_ii: below
+ * 10 eps of that scale, omega^2 is zero. */
 static ab_status zero_modes(ab_ctx *ctx, const ab_input_model *model, const ab_beam *beam, const ab_modal_result *res,
                             double H, double omega) {
   ab_status st = AB_OK;
@@ -110,10 +110,11 @@ static ab_status zero_modes(ab_ctx *ctx, const ab_input_model *model, const ab_b
   for (int k = 0; k < res->n; k++) {
     if (!(fabs(res->omega2[k]) <= 10 * 2.220446049250313e-16 * sref)) continue;
     if (model->root.type == AB_INPUT_ROOT_CLAMPED) {
-      st = AB_ERR_AT(ctx, AB_E_SINGULAR, model->sections.loc,
-                     "the stiffness is singular: mode %d (%s) has zero frequency although the root is clamped: look for a "
-                     "span with (near) zero EI_flap, EI_lag, GJ or EA in the section table, or a missing constraint",
-                     k + 1, res->label[k]);
+      st = AB_ERR_AT(
+          ctx, AB_E_SINGULAR, model->sections.loc,
+          "the stiffness is singular: mode %d (%s) has zero frequency although the root is clamped: look for a "
+          "span with (near) zero EI_flap, EI_lag, GJ or EA in the section table, or a missing constraint",
+          k + 1, res->label[k]);
       goto cleanup;
     }
     ab_warn_set(ctx, model->root.loc, "mode %d (%s) has zero frequency: a rigid-body mode of the unsprung hinge", k + 1,
@@ -129,8 +130,8 @@ cleanup:
  * solve that is not itself the undamped problem at rest is preceded by that problem (the solve of `--rpm 0`), with
  * zero_modes' test and message. That extra solve runs in a scratch context: if it fails, the real solve goes on and
  * reports its own problems. */
-static ab_status structural_check(ab_ctx *ctx, const ab_input_model *model, const ab_beam *beam, const ab_modal_opts *mo,
-                                  double H) {
+static ab_status structural_check(ab_ctx *ctx, const ab_input_model *model, const ab_beam *beam,
+                                  const ab_modal_opts *mo, double H) {
   ab_status st = AB_OK;
   ab_ctx *scratch = NULL;
   ab_modal_sym *sym = NULL;

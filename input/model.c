@@ -1286,7 +1286,8 @@ static void no_output(struct fy_diag *diag, void *user, const char *buf, size_t 
  * the first <scanner length> bytes of the wrong text, and when the text does not fit its buffer,
  * fy_atom_format_text returns without fy_atom_iter_finish and leaks the iterator's chunk array (512 bytes). So
  * before anything reads a scalar, its text is run through a token iterator (which is always finished) and compared
- * in length with the scanner's; a scalar where they differ is refused here and never read. Returns 1 when it differs. */
+ * in length with the scanner's; a scalar where they differ is refused here and never read. Returns 1 when it differs.
+ */
 static int misread(struct fy_node *n) {
   struct fy_token *t = fy_node_get_scalar_token(n);
   struct fy_token_iter *it;
@@ -1316,8 +1317,8 @@ static int check_texts(rd *r, struct fy_node *n, int depth) {
                           "the YAML library (libfyaml 0.7.12) misreads this %s (two '' escapes in a row, a line "
                           "holding only '', or CR line breaks inside it), expected the value on one line, e.g. in "
                           "double quotes",
-                          sty == FYNS_SINGLE_QUOTED   ? "single-quoted scalar"
-                          : sty == FYNS_DOUBLE_QUOTED ? "double-quoted scalar"
+                          sty == FYNS_SINGLE_QUOTED                   ? "single-quoted scalar"
+                          : sty == FYNS_DOUBLE_QUOTED                 ? "double-quoted scalar"
                           : sty == FYNS_LITERAL || sty == FYNS_FOLDED ? "block scalar"
                                                                       : "scalar");
         return 1;

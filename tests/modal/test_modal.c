@@ -557,15 +557,17 @@ static void test_errors(ab_ctx *ctx) {
   o.ncv = 5;
   st = ab_modal_solve(ctx, K, M, &o, &r);
   /* dsaupd needs nev < ncv <= n (ARPACK dsaupd.f) */
-  AB_TEST_CHECK(st == AB_E_USAGE && last_error_has(ctx, "ncv = 5 is too small for 5 modes: ARPACK (dsaupd) needs n_modes "
-                                                        "< ncv <= n, i.e. 6 .. 30 Lanczos vectors here: raise ncv or lower "
-                                                        "the number of modes, or set ncv to 0 for the automatic choice"),
+  AB_TEST_CHECK(st == AB_E_USAGE && last_error_has(ctx,
+                                                   "ncv = 5 is too small for 5 modes: ARPACK (dsaupd) needs n_modes "
+                                                   "< ncv <= n, i.e. 6 .. 30 Lanczos vectors here: raise ncv or lower "
+                                                   "the number of modes, or set ncv to 0 for the automatic choice"),
                 "ncv too small");
   o.ncv = 31;
   st = ab_modal_solve(ctx, K, M, &o, &r);
-  AB_TEST_CHECK(st == AB_E_USAGE && last_error_has(ctx, "ncv = 31 is too large for 5 modes: ARPACK (dsaupd) needs "
-                                                        "n_modes < ncv <= n, i.e. 6 .. 30 Lanczos vectors here: lower ncv, "
-                                                        "or set ncv to 0 for the automatic choice"),
+  AB_TEST_CHECK(st == AB_E_USAGE && last_error_has(ctx,
+                                                   "ncv = 31 is too large for 5 modes: ARPACK (dsaupd) needs "
+                                                   "n_modes < ncv <= n, i.e. 6 .. 30 Lanczos vectors here: lower ncv, "
+                                                   "or set ncv to 0 for the automatic choice"),
                 "ncv too large");
   /* user shift above the lowest eigenvalue: K - sigma M indefinite */
   ab_modal_opts_default(&o);

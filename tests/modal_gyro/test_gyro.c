@@ -160,13 +160,16 @@ int main(void) {
                   "ncv = nev + 1 refused");
     buf[0] = '\0';
     if (ab_ctx_error_count(ctx) > 0) ab_err_format(ab_ctx_error_get(ctx, ab_ctx_error_count(ctx) - 1), buf, sizeof buf);
-    AB_TEST_CHECK(strcmp(buf, "aeroblade: error: ncv = 35 is too small for 16 gyroscopic modes: ARPACK (dnaupd) is asked for nev = "
-                              "2 n_modes + 2 = 34 eigenvalues of the first-order system and needs nev + 2 .. 2 n (36 .. 200) "
-                              "Arnoldi vectors: raise ncv, or set it to 0 for the automatic choice") == 0,
-                  "ncv message: %s", buf);
+    AB_TEST_CHECK(
+        strcmp(buf,
+               "aeroblade: error: ncv = 35 is too small for 16 gyroscopic modes: ARPACK (dnaupd) is asked for nev = "
+               "2 n_modes + 2 = 34 eigenvalues of the first-order system and needs nev + 2 .. 2 n (36 .. 200) "
+               "Arnoldi vectors: raise ncv, or set it to 0 for the automatic choice") == 0,
+        "ncv message: %s", buf);
     on.ncv = 20; /* raised to 30, still < 36: the message says so */
     ab_ctx_clear(ctx);
-    AB_TEST_CHECK(ab_modal_gyro_create(ctx, M, Ke, Kw, G, NULL, &on, &gn) == AB_E_USAGE && gn == NULL, "ncv = 20 refused");
+    AB_TEST_CHECK(ab_modal_gyro_create(ctx, M, Ke, Kw, G, NULL, &on, &gn) == AB_E_USAGE && gn == NULL,
+                  "ncv = 20 refused");
     buf[0] = '\0';
     if (ab_ctx_error_count(ctx) > 0) ab_err_format(ab_ctx_error_get(ctx, ab_ctx_error_count(ctx) - 1), buf, sizeof buf);
     AB_TEST_CHECK(strstr(buf, "error: ncv = 20 is too small for 16 gyroscopic modes: ") &&

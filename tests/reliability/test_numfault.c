@@ -139,10 +139,11 @@ static void inflow_no_convergence(ab_ctx *ctx) {
      * converges from there, Johnson, Helicopter Theory, sec. 4.1): the limit is the cause, not the physics. The
      * residual and step are those of one Newton step x1 = x0 - g(x0)/g'(x0), x0 = sqrt(CT/2) = 0.06325, evaluated
      * by hand (Python, double precision): |g(x1)| = 0.00107, |x1 - x0| = 0.0482 */
-    AB_TEST_CHECK(last_is(ctx, "inflow: momentum inflow did not converge in 1 iterations (CT = 0.008, mu = 0.3, "
-                               "lambda_f = 0): the iteration limit was reached with the residual still decreasing "
-                               "(|2 lambda_i V - CT| = 0.00107, last step 0.0482, tolerance 1e-13): raise max_iter "
-                               "(now 1)"),
+    AB_TEST_CHECK(last_is(ctx,
+                          "inflow: momentum inflow did not converge in 1 iterations (CT = 0.008, mu = 0.3, "
+                          "lambda_f = 0): the iteration limit was reached with the residual still decreasing "
+                          "(|2 lambda_i V - CT| = 0.00107, last step 0.0482, tolerance 1e-13): raise max_iter "
+                          "(now 1)"),
                   "max_iter 1: the limit message, no vortex-ring hint");
     AB_TEST_CHECK(!has_message(ctx, "vortex"), "no vortex-ring hint for a low iteration limit");
   }
@@ -161,10 +162,11 @@ static void inflow_no_convergence(ab_ctx *ctx) {
     st = ab_aero_inflow_steady_loads(ctx, f, &fd, 0.008, 0.0, 0.0, x, &res);
     show(ctx, "inflow in the vortex-ring band");
     AB_TEST_CHECK(st == AB_E_NO_CONVERGENCE, "vortex-ring band: %s, expected AB_E_NO_CONVERGENCE", ab_status_name(st));
-    AB_TEST_CHECK(last_is(ctx, "inflow: momentum inflow did not converge in 100 iterations (CT = 0.008, mu = 0.02, "
-                               "lambda_f = -0.108782): the Newton iteration oscillates without settling "
-                               "(|2 lambda_i V - CT| = 0.00297) in descent: momentum theory has no solution here "
-                               "(vortex-ring state?)"),
+    AB_TEST_CHECK(last_is(ctx,
+                          "inflow: momentum inflow did not converge in 100 iterations (CT = 0.008, mu = 0.02, "
+                          "lambda_f = -0.108782): the Newton iteration oscillates without settling "
+                          "(|2 lambda_i V - CT| = 0.00297) in descent: momentum theory has no solution here "
+                          "(vortex-ring state?)"),
                   "vortex-ring band: the physical message with the hint");
     /* hover descent at exactly lambda_f = -v_h: the hover guess x0 = v_h puts the flow through the disk at zero,
      * V = 0 and g' = 0 at the first step (g(x0) = -CT) */
@@ -173,10 +175,11 @@ static void inflow_no_convergence(ab_ctx *ctx) {
     ab_ctx_clear(ctx);
     st = ab_aero_inflow_steady_loads(ctx, f, &fd, 0.008, 0.0, 0.0, x, &res);
     AB_TEST_CHECK(st == AB_E_NO_CONVERGENCE &&
-                      last_is(ctx, "inflow: momentum inflow did not converge in 1 iterations (CT = 0.008, mu = 0, "
-                                   "lambda_f = -0.0632456): the Newton iteration met a zero slope "
-                                   "(|2 lambda_i V - CT| = 0.008) in descent: momentum theory has no solution here "
-                                   "(vortex-ring state?)"),
+                      last_is(ctx,
+                              "inflow: momentum inflow did not converge in 1 iterations (CT = 0.008, mu = 0, "
+                              "lambda_f = -0.0632456): the Newton iteration met a zero slope "
+                              "(|2 lambda_i V - CT| = 0.008) in descent: momentum theory has no solution here "
+                              "(vortex-ring state?)"),
                   "descent at -v_h: zero slope, with the hint");
     /* climb or level flight: Newton converges, but an absolute tolerance below the rounding of a large root
      * (CT = 1e12: x = sqrt(CT/2) = 7.07e5, one ulp 1.2e-10 >> tol 1e-13) never passes; no vortex-ring hint */
@@ -186,8 +189,9 @@ static void inflow_no_convergence(ab_ctx *ctx) {
     st = ab_aero_inflow_steady_loads(ctx, f, &fd, 1e12, 0.0, 0.0, x, &res);
     show(ctx, "inflow, tolerance below rounding");
     AB_TEST_CHECK(st == AB_E_NO_CONVERGENCE && has_message(ctx, "the Newton iteration does not settle (") &&
-                      has_message(ctx, ") although it converges for lambda_f >= 0: check CT and mu, or a tolerance "
-                                       "below rounding (now 1e-13)") &&
+                      has_message(ctx,
+                                  ") although it converges for lambda_f >= 0: check CT and mu, or a tolerance "
+                                  "below rounding (now 1e-13)") &&
                       !has_message(ctx, "vortex"),
                   "tolerance below rounding: the stall message, no hint");
   }
