@@ -61,14 +61,14 @@ int main(int argc, char **argv) {
     if (t >= 0.40 && t < 0.50) c.cyclic_s += 1.0 * AB_DEG;
     if (t >= 0.50 && t < 0.60) c.cyclic_s -= 1.0 * AB_DEG;
     hub.rate[1] = t >= 0.30 ? 0.05 : 0.0;
-    /* inputs handed over when they change (each set restarts the ABM4 integrator's history) */
-    if (c.collective != prev[0] || c.cyclic_c != prev[1] || c.cyclic_s != prev[2]) {
-      ab_coupling_runtime_set_controls(rt, &c);
-      prev[0] = c.collective, prev[1] = c.cyclic_c, prev[2] = c.cyclic_s;
-    }
-    if (hub.rate[1] != prev[3]) {
-      ab_coupling_runtime_set_hub(rt, &hub);
-      prev[3] = hub.rate[1];
+    /* inputs handed over every frame, as a simulator does (zero-order hold: the ABM4 history continues); these
+     * inputs jump, so the integrator is restarted (one RK4 step) when one does (coupling/README.md "Inputs and
+     * the multistep history": a history kept across a jump costs accuracy, 6e-3 of the hub loads instead of 2e-4) */
+    ab_coupling_runtime_set_controls(rt, &c);
+    ab_coupling_runtime_set_hub(rt, &hub);
+    if (c.collective != prev[0] || c.cyclic_c != prev[1] || c.cyclic_s != prev[2] || hub.rate[1] != prev[3]) {
+      if (s > 0) ab_coupling_runtime_restart(rt);
+      prev[0] = c.collective, prev[1] = c.cyclic_c, prev[2] = c.cyclic_s, prev[3] = hub.rate[1];
     }
     AB_TRY(ab_coupling_runtime_get(ctx, rt, &o));
     double *r = rows + (size_t)s * NCOL;
