@@ -17,7 +17,6 @@
 
 #include <cblas.h>
 #include <lapacke.h>
-#include <stdio.h>
 
 #include "modal/ab_modal.h"
 #include "modal/modal_impl.h"
@@ -33,20 +32,30 @@ void ab_modal_sweep_opts_default(ab_modal_sweep_opts *o) {
   o->basis_max = 0;
 }
 
-/* ---- reduced basis (Rayleigh-Ritz on the span of solved modes) ----------------------------------------
+/* ---- reduced basis (Rayleigh-Ritz on the span of solved modes and their derivatives) ---------------------
  * V (n x p) M-orthonormal; KeV = Ke V, KwV = Komega V, MV = M V; projections Ker = V^T Ke V, Kwr = V^T Komega V
  * (V^T M V = I); per-kind mass projections G_k = V^T M_kk V give the energy fractions of a Ritz vector
- * x = V y as y^T G_k y (the same split as ab_modal_classify). A point costs one p x p eigenproblem (dsyevr, the
- * lowest nsolve pairs only) and a few dgemm products; nothing is allocated per point. */
+ * x = V y as y^T G_k y (the same split as ab_modal_classify).
+ * Residual without n-sized work per point: the residual of a Ritz pair (lambda, x = V y) is
+ * r = K x - lambda M x = Z c with Z = [Ke v_q, Komega v_q, M v_q]_q (n x 3p) and c_q = (H y_q, Omega^2 y_q, -lambda y_q);
+ * Z = Q R is kept by appending columns (classical Gram-Schmidt, two passes: Giraud et al. 2005, "Rounding error
+ * analysis of the classical Gram-Schmidt orthogonalization process"), so ||r|| = ||R c|| to rounding of ||Z|| ||c||,
+ * the same accuracy as forming r in full. The denominators ||K x|| and ||M x|| only scale the residual, so they come
+ * from the Gram matrices Gee = KeV^T KeV, Gew = KeV^T KwV, Gww = KwV^T KwV, Gmm = MV^T MV.
+ * A point costs one p x p eigenproblem (dsyevr, the lowest nsolve pairs only), one triangular product and a few
+ * p x p x nsolve products; nothing of size n and nothing is allocated per point. */
 typedef struct rbasis {
   int n, p, pmax, nsolve;
   const ab_fem_matrix *M, *Ke, *Kw;
   const ab_beam_kind *kind;
-  double *V, *KeV, *KwV, *MV; /* n x pmax */
-  double *Ker, *Kwr;          /* pmax x pmax (leading dimension pmax) */
-  double *G[AB_BEAM_NKIND];   /* pmax x pmax */
-  double *A, *Y, *w;          /* p x p matrix, p x nsolve eigenvectors, eigenvalues */
-  double *KX, *MX;            /* n x nsolve */
+  double *V, *KeV, *KwV, *MV;     /* n x pmax */
+  double *Ker, *Kwr;              /* pmax x pmax (leading dimension pmax) */
+  double *G[AB_BEAM_NKIND];       /* pmax x pmax */
+  double *Gee, *Gew, *Gww, *Gmm;  /* pmax x pmax */
+  double *Q, *R;                  /* n x 3 pmax, 3 pmax x 3 pmax (upper triangular) */
+  double *A, *Y, *w;              /* p x p matrix, p x nsolve eigenvectors, eigenvalues */
+  double *C, *T;                  /* 3 pmax x nsolve, pmax x nsolve */
+  double *D;                      /* n x nsolve: derivative directions (basis enrichment) */
   double *work, *tmp, *tmp2;
   int *iwork, *isuppz, lwork, liwork;
 } rbasis;
@@ -59,11 +68,18 @@ static void rbasis_clear(rbasis *b) {
   ab_free(b->Ker);
   ab_free(b->Kwr);
   for (int k = 0; k < AB_BEAM_NKIND; k++) ab_free(b->G[k]);
+  ab_free(b->Gee);
+  ab_free(b->Gew);
+  ab_free(b->Gww);
+  ab_free(b->Gmm);
+  ab_free(b->Q);
+  ab_free(b->R);
   ab_free(b->A);
   ab_free(b->Y);
   ab_free(b->w);
-  ab_free(b->KX);
-  ab_free(b->MX);
+  ab_free(b->C);
+  ab_free(b->T);
+  ab_free(b->D);
   ab_free(b->work);
   ab_free(b->tmp);
   ab_free(b->tmp2);
@@ -91,11 +107,18 @@ static ab_status rbasis_init(ab_ctx *ctx, rbasis *b, const ab_modal_sym *s, cons
   AB_ALLOC(b->Ker, (size_t)pmax * pmax);
   AB_ALLOC(b->Kwr, (size_t)pmax * pmax);
   for (int k = 0; k < AB_BEAM_NKIND; k++) AB_ALLOC(b->G[k], (size_t)pmax * pmax);
+  AB_ALLOC(b->Gee, (size_t)pmax * pmax);
+  AB_ALLOC(b->Gew, (size_t)pmax * pmax);
+  AB_ALLOC(b->Gww, (size_t)pmax * pmax);
+  AB_ALLOC(b->Gmm, (size_t)pmax * pmax);
+  AB_ALLOC(b->Q, (size_t)b->n * 3 * pmax);
+  AB_ALLOC(b->R, (size_t)9 * pmax * pmax);
   AB_ALLOC(b->A, (size_t)pmax * pmax);
   AB_ALLOC(b->Y, (size_t)pmax * pmax);
-  AB_ALLOC(b->w, pmax);
-  AB_ALLOC(b->KX, (size_t)b->n * nsolve);
-  AB_ALLOC(b->MX, (size_t)b->n * nsolve);
+  AB_ALLOC(b->w, 3 * pmax);
+  AB_ALLOC(b->C, (size_t)3 * pmax * nsolve);
+  AB_ALLOC(b->T, (size_t)pmax * nsolve);
+  AB_ALLOC(b->D, (size_t)b->n * nsolve);
   AB_ALLOC(b->tmp, b->n);
   AB_ALLOC(b->tmp2, b->n);
   AB_ALLOC(b->isuppz, 2 * pmax);
@@ -120,13 +143,38 @@ static void mult_kind(const rbasis *b, int k, const double *x, double *y) {
     if ((int)b->kind[i] != k) y[i] = 0.0;
 }
 
+/* Append column z (length n) as column j of Z = Q R: two classical Gram-Schmidt passes against Q(:, 0:j); a column
+ * already in the span to rounding (relative 1e-14: e.g. K x = lambda M x for an exact mode) leaves a zero column in Q
+ * and a zero diagonal in R, so Z = Q R still holds to rounding. */
+static void qr_append(rbasis *b, const double *z, int j) {
+  int n = b->n, L = 3 * b->pmax;
+  double *q = b->Q + (size_t)j * n, *r = b->R + (size_t)j * L, nz, nq;
+  memcpy(q, z, (size_t)n * sizeof *q);
+  memset(r, 0, (size_t)L * sizeof *r);
+  nz = cblas_dnrm2(n, q, 1);
+  if (j > 0)
+    for (int pass = 0; pass < 2; pass++) {
+      cblas_dgemv(CblasColMajor, CblasTrans, n, j, 1.0, b->Q, n, q, 1, 0.0, b->w, 1);
+      cblas_dgemv(CblasColMajor, CblasNoTrans, n, j, -1.0, b->Q, n, b->w, 1, 1.0, q, 1);
+      cblas_daxpy(j, 1.0, b->w, 1, r, 1);
+    }
+  nq = cblas_dnrm2(n, q, 1);
+  if (nq > 1e-14 * nz) {
+    cblas_dscal(n, 1.0 / nq, q, 1);
+    r[j] = nq;
+  } else {
+    memset(q, 0, (size_t)n * sizeof *q);
+  }
+}
+
 /* Add vectors (columns of X, n x k) to the basis: M-orthonormalise against it (two Gram-Schmidt passes),
  * drop those already in the span to rounding, extend the projections by one row and column each. */
 static void rbasis_add(rbasis *b, const double *X, int k) {
   int n = b->n, P = b->pmax;
   for (int j = 0; j < k && b->p < b->pmax; j++) {
     int c = b->p;
-    double *v = b->V + (size_t)c * n, *mv = b->MV + (size_t)c * n, nrm0, nrm;
+    double *v = b->V + (size_t)c * n, *mv = b->MV + (size_t)c * n, *kev = b->KeV + (size_t)c * n,
+           *kwv = b->KwV + (size_t)c * n, nrm0, nrm;
     memcpy(v, X + (size_t)j * n, (size_t)n * sizeof *v);
     ab_fem_matrix_mult(b->M, 1.0, v, 0.0, mv);
     nrm0 = 0;
@@ -148,17 +196,23 @@ static void rbasis_add(rbasis *b, const double *X, int k) {
       v[i] /= nrm;
       mv[i] /= nrm;
     }
-    ab_fem_matrix_mult(b->Ke, 1.0, v, 0.0, b->KeV + (size_t)c * n);
+    ab_fem_matrix_mult(b->Ke, 1.0, v, 0.0, kev);
     if (b->Kw)
-      ab_fem_matrix_mult(b->Kw, 1.0, v, 0.0, b->KwV + (size_t)c * n);
+      ab_fem_matrix_mult(b->Kw, 1.0, v, 0.0, kwv);
     else
-      memset(b->KwV + (size_t)c * n, 0, (size_t)n * sizeof(double));
+      memset(kwv, 0, (size_t)n * sizeof(double));
     b->p++;
     for (int q = 0; q <= c; q++) {
-      const double *u = b->V + (size_t)q * n;
-      double de = cblas_ddot(n, u, 1, b->KeV + (size_t)c * n, 1), dw = cblas_ddot(n, u, 1, b->KwV + (size_t)c * n, 1);
+      const double *u = b->V + (size_t)q * n, *keu = b->KeV + (size_t)q * n, *kwu = b->KwV + (size_t)q * n,
+                   *mu = b->MV + (size_t)q * n;
+      double de = cblas_ddot(n, u, 1, kev, 1), dw = cblas_ddot(n, u, 1, kwv, 1);
       b->Ker[q + (size_t)c * P] = b->Ker[c + (size_t)q * P] = de;
       b->Kwr[q + (size_t)c * P] = b->Kwr[c + (size_t)q * P] = dw;
+      b->Gee[q + (size_t)c * P] = b->Gee[c + (size_t)q * P] = cblas_ddot(n, keu, 1, kev, 1);
+      b->Gww[q + (size_t)c * P] = b->Gww[c + (size_t)q * P] = cblas_ddot(n, kwu, 1, kwv, 1);
+      b->Gmm[q + (size_t)c * P] = b->Gmm[c + (size_t)q * P] = cblas_ddot(n, mu, 1, mv, 1);
+      b->Gew[q + (size_t)c * P] = cblas_ddot(n, keu, 1, kwv, 1);
+      b->Gew[c + (size_t)q * P] = cblas_ddot(n, kev, 1, kwu, 1);
     }
     for (int kk = 0; kk < AB_BEAM_NKIND; kk++) {
       mult_kind(b, kk, v, b->tmp);
@@ -167,27 +221,39 @@ static void rbasis_add(rbasis *b, const double *X, int k) {
         b->G[kk][q + (size_t)c * P] = b->G[kk][c + (size_t)q * P] = d;
       }
     }
+    qr_append(b, kev, 3 * c);
+    qr_append(b, kwv, 3 * c + 1);
+    qr_append(b, mv, 3 * c + 2);
   }
 }
 
-/* Labels from the energy fractions already in res (dominant kind, order within kind), as ab_modal_classify. */
-static void label_from_energy(ab_modal_result *res) {
-  static const char letter[AB_BEAM_NKIND] = {'A', 'L', 'F', 'T'};
-  int count[AB_BEAM_NKIND] = {0};
-  for (int j = 0; j < res->n; j++) {
-    const double *e = res->energy + (size_t)j * AB_BEAM_NKIND;
-    int kb = 0;
-    for (int k = 1; k < AB_BEAM_NKIND; k++)
-      if (e[k] > e[kb]) kb = k;
-    res->kind[j] = (ab_beam_kind)kb;
-    res->order[j] = ++count[kb];
-    snprintf(res->label[j], sizeof res->label[j], "%u%c", (unsigned)res->order[j] % 100000u, letter[kb]);
+/* Enrich the basis with the first-order change of the k modes X along the sweep direction dK = dH Ke + dW Komega
+ * (dW a change of Omega^2): z_j = (K - sigma M)^{-1} dK x_j with the factor of the full solve just done. The exact
+ * derivative is x_j' = -(K - lambda_j M)^+ (dK - lambda_j' M) x_j (Nelson 1976, AIAA J. 14(9)); in the span of the
+ * modes already in the basis, z_j differs from it only along the unresolved modes m, by the factor
+ * (lambda_j - sigma)/(lambda_m - sigma), so the Ritz error near the point drops from first to (nearly) second
+ * order in the step without a factorisation per mode. */
+static ab_status rbasis_enrich(ab_ctx *ctx, rbasis *b, ab_modal_sym *s, const double *X, int k, double dH,
+                               double dW) {
+  ab_status st = AB_OK;
+  int n = b->n;
+  if (k > b->nsolve) k = b->nsolve;
+  for (int j = 0; j < k; j++) {
+    const double *x = X + (size_t)j * n;
+    ab_fem_matrix_mult(b->Ke, dH, x, 0.0, b->tmp);
+    if (b->Kw) ab_fem_matrix_mult(b->Kw, dW, x, 1.0, b->tmp);
+    AB_TRY(ab_fem_chol_solve(ctx, s->chol, b->tmp, b->D + (size_t)j * n));
   }
+  rbasis_add(b, b->D, k);
+cleanup:
+  return st;
 }
 
-/* Rayleigh-Ritz at (H, Omega) into res (nsolve modes, labelled); returns the largest residual, -1 on failure. */
+/* Rayleigh-Ritz at (H, Omega): the lowest nsolve pairs into res (omega2, omega, zeta, residual, energy; no shapes,
+ * no labels: the sweep takes both from its full points) and their coefficients into b->Y (p x nsolve, x = V y).
+ * Returns the largest residual, -1 on failure. */
 static double rbasis_solve(rbasis *b, double H, double Omega, ab_modal_result *res) {
-  int p = b->p, n = b->n, P = b->pmax, ns = b->nsolve, info, m = 0;
+  int p = b->p, P = b->pmax, ns = b->nsolve, p3 = 3 * p, info, m = 0;
   double om2 = Omega * Omega, worst = 0;
   if (p < ns) return -1;
   for (int c = 0; c < p; c++)
@@ -195,47 +261,51 @@ static double rbasis_solve(rbasis *b, double H, double Omega, ab_modal_result *r
   info = LAPACKE_dsyevr_work(LAPACK_COL_MAJOR, 'V', 'A', 'U', p, b->A, p, 0.0, 0.0, 1, ns, 0.0, &m, b->w, b->Y, p,
                              b->isuppz, b->work, b->lwork, b->iwork, b->liwork);
   if (info != 0 || m < ns) return -1;
-  /* X = V Y, K X = H KeV Y + Omega^2 KwV Y, M X = MV Y */
-  cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, n, ns, p, 1.0, b->V, n, b->Y, p, 0.0, res->shape, n);
-  cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, n, ns, p, H, b->KeV, n, b->Y, p, 0.0, b->KX, n);
-  cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, n, ns, p, om2, b->KwV, n, b->Y, p, 1.0, b->KX, n);
-  cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, n, ns, p, 1.0, b->MV, n, b->Y, p, 0.0, b->MX, n);
+  /* residuals: ||R c_k|| with c_k = (H y, Omega^2 y, -lambda_k y) interleaved per basis vector */
   for (int k = 0; k < ns; k++) {
-    double *x = res->shape + (size_t)k * n, *kx = b->KX + (size_t)k * n, *mx = b->MX + (size_t)k * n;
     const double *y = b->Y + (size_t)k * p;
-    double lam = b->w[k], nr = 0, nk = 0, nm = 0, big = 0, sg = 1, e[AB_BEAM_NKIND], tot = 0;
-    int ib = 0;
-    for (int i = 0; i < n; i++) {
-      double r = kx[i] - lam * mx[i];
-      nr += r * r;
-      nk += kx[i] * kx[i];
-      nm += mx[i] * mx[i];
-      if (fabs(x[i]) > big) big = fabs(x[i]), ib = i;
+    double *c = b->C + (size_t)k * p3, lam = b->w[k];
+    for (int q = 0; q < p; q++) {
+      c[3 * q] = H * y[q];
+      c[3 * q + 1] = om2 * y[q];
+      c[3 * q + 2] = -lam * y[q];
     }
-    if (x[ib] < 0) { /* sign convention of the full solver: largest component positive */
-      sg = -1;
-      for (int i = 0; i < n; i++) {
-        x[i] = -x[i];
-        mx[i] = -mx[i];
-        kx[i] = -kx[i];
-      }
-    }
+  }
+  cblas_dtrmm(CblasColMajor, CblasLeft, CblasUpper, CblasNoTrans, CblasNonUnit, p3, ns, 1.0, b->R, 3 * P, b->C, p3);
+  /* ||K x||^2 = y^T (H^2 Gee + H Omega^2 (Gew + Gew^T) + Omega^4 Gww) y, ||M x||^2 = y^T Gmm y (scale only) */
+  for (int c = 0; c < p; c++)
+    for (int r = 0; r < p; r++)
+      b->A[r + (size_t)c * p] = H * H * b->Gee[r + (size_t)c * P] +
+                                H * om2 * (b->Gew[r + (size_t)c * P] + b->Gew[c + (size_t)r * P]) +
+                                om2 * om2 * b->Gww[r + (size_t)c * P];
+  cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, p, ns, p, 1.0, b->A, p, b->Y, p, 0.0, b->T, p);
+  for (int k = 0; k < ns; k++) res->residual[k] = cblas_ddot(p, b->Y + (size_t)k * p, 1, b->T + (size_t)k * p, 1);
+  cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, p, ns, p, 1.0, b->Gmm, P, b->Y, p, 0.0, b->T, p);
+  for (int k = 0; k < ns; k++) {
+    double lam = b->w[k], nk = sqrt(fmax(res->residual[k], 0.0)),
+           nm = sqrt(fmax(cblas_ddot(p, b->Y + (size_t)k * p, 1, b->T + (size_t)k * p, 1), 0.0)),
+           nr = cblas_dnrm2(p3, b->C + (size_t)k * p3, 1);
     res->omega2[k] = lam;
     res->omega[k] = lam >= 0 ? sqrt(lam) : -sqrt(-lam);
     res->zeta[k] = 0.0;
-    res->residual[k] = (nk > 0 || nm > 0) ? sqrt(nr) / (sqrt(nk) + fabs(lam) * sqrt(nm)) : 0.0;
+    res->residual[k] = (nk > 0 || nm > 0) ? nr / (nk + fabs(lam) * nm) : 0.0;
     if (res->residual[k] > worst) worst = res->residual[k];
-    for (int kk = 0; kk < AB_BEAM_NKIND; kk++) { /* y^T G_k y */
-      cblas_dsymv(CblasColMajor, CblasUpper, p, 1.0, b->G[kk], P, y, 1, 0.0, b->tmp, 1);
-      e[kk] = cblas_ddot(p, y, 1, b->tmp, 1);
-      if (e[kk] < 0) e[kk] = 0;
-      tot += e[kk];
+  }
+  /* energy fractions y^T G_k y */
+  for (int k = 0; k < ns; k++) memset(res->energy + (size_t)k * AB_BEAM_NKIND, 0, AB_BEAM_NKIND * sizeof(double));
+  for (int kk = 0; kk < AB_BEAM_NKIND; kk++) {
+    cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, p, ns, p, 1.0, b->G[kk], P, b->Y, p, 0.0, b->T, p);
+    for (int k = 0; k < ns; k++) {
+      double e = cblas_ddot(p, b->Y + (size_t)k * p, 1, b->T + (size_t)k * p, 1);
+      res->energy[(size_t)k * AB_BEAM_NKIND + kk] = e > 0 ? e : 0.0;
     }
-    for (int kk = 0; kk < AB_BEAM_NKIND; kk++) res->energy[(size_t)k * AB_BEAM_NKIND + kk] = tot > 0 ? e[kk] / tot : 0.0;
-    (void)sg;
+  }
+  for (int k = 0; k < ns; k++) {
+    double *e = res->energy + (size_t)k * AB_BEAM_NKIND, tot = 0;
+    for (int kk = 0; kk < AB_BEAM_NKIND; kk++) tot += e[kk];
+    for (int kk = 0; kk < AB_BEAM_NKIND; kk++) e[kk] = tot > 0 ? e[kk] / tot : 0.0;
   }
   res->n = ns;
-  label_from_energy(res);
   return worst;
 }
 
@@ -315,12 +385,12 @@ ab_status ab_modal_sweep_run(ab_ctx *ctx, ab_modal_sym *sym, const ab_fem_matrix
   ab_modal_sweep *sw = NULL;
   ab_modal_result *res = NULL;
   ab_modal_sweep_opts o;
-  double *prev = NULL, *MX = NULL, *macm = NULL, *xs = NULL, *ys = NULL;
+  double *prev = NULL, *MX = NULL, *macm = NULL, *dots = NULL, *prevc = NULL, *xs = NULL, *ys = NULL, dH = 0, dW = 0;
   int *taken = NULL, *assign = NULL;
   int nb, nsolve, n, cap_cross = 0;
   double t0 = now_seconds();
   rbasis rb = {0};
-  int use_fast = 0;
+  int use_fast = 0, prev_coef = 0;
 
   *out = NULL;
   if (opts)
@@ -350,6 +420,7 @@ ab_status ab_modal_sweep_run(ab_ctx *ctx, ab_modal_sym *sym, const ab_fem_matrix
   AB_ALLOC(prev, (size_t)n * nb);
   AB_ALLOC(MX, (size_t)n * nsolve);
   AB_ALLOC(macm, (size_t)nb * nsolve);
+  AB_ALLOC(dots, (size_t)nb * nsolve);
   AB_ALLOC(taken, nsolve);
   AB_ALLOC(assign, nb);
   AB_ALLOC(xs, n_points);
@@ -358,11 +429,16 @@ ab_status ab_modal_sweep_run(ab_ctx *ctx, ab_modal_sym *sym, const ab_fem_matrix
   use_fast = o.fast && n_points >= 3 && !sym->dense && 2 * nsolve < n;
   if (use_fast) {
     int pmax = o.basis_max > 0 ? o.basis_max : 8 * nsolve;
+    double H0 = H ? H[0] : 1.0, O0 = Omega ? Omega[0] : 0.0, H1 = H ? H[n_points - 1] : 1.0,
+           O1 = Omega ? Omega[n_points - 1] : 0.0;
     if (pmax > n / 2) pmax = n / 2;
     if (pmax < 2 * nsolve) pmax = 2 * nsolve;
+    dH = H1 - H0;
+    dW = O1 * O1 - O0 * O0;
     AB_TRY(rbasis_init(ctx, &rb, sym, dof_kind, nsolve, pmax));
+    AB_ALLOC(prevc, (size_t)pmax * nb);
     /* anchor: the last point in full (the first comes in the loop) */
-    AB_TRY(ab_modal_sym_solve(ctx, sym, H ? H[n_points - 1] : 1.0, Omega ? Omega[n_points - 1] : 0.0, res));
+    AB_TRY(ab_modal_sym_solve(ctx, sym, H1, O1, res));
     rbasis_add(&rb, res->shape, res->n);
     sw->n_full++;
   }
@@ -371,7 +447,7 @@ ab_status ab_modal_sweep_run(ab_ctx *ctx, ab_modal_sym *sym, const ab_fem_matrix
   for (int i = 0; i < n_points; i++) {
     double Hi = H ? H[i] : 1.0, Oi = Omega ? Omega[i] : 0.0;
     double worst = -1;
-    int rb_used = 0;
+    int rb_used = 0, nj;
     sw->H[i] = Hi;
     sw->Omega[i] = Oi;
     if (use_fast && i > 0) {
@@ -379,23 +455,25 @@ ab_status ab_modal_sweep_run(ab_ctx *ctx, ab_modal_sym *sym, const ab_fem_matrix
       rb_used = worst >= 0 && worst <= o.residual_tol;
     }
     if (!rb_used) {
+      if (prev_coef) { /* the previous branch shapes in full: V c (the basis only grows, so V's columns still hold) */
+        cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, n, nb, rb.p, 1.0, rb.V, n, prevc, rb.pmax, 0.0, prev, n);
+        prev_coef = 0;
+      }
       AB_TRY(ab_modal_sym_solve(ctx, sym, Hi, Oi, res));
       sw->n_full++;
-      if (use_fast) rbasis_add(&rb, res->shape, res->n);
+      if (use_fast) {
+        rbasis_add(&rb, res->shape, res->n);
+        /* first point: its modes' change along the sweep too (the anchor's modes cover the far end) */
+        if (i == 0 && (dH != 0 || dW != 0)) AB_TRY(rbasis_enrich(ctx, &rb, sym, res->shape, res->n, dH, dW));
+      }
+      worst = 0;
       for (int k = 0; k < res->n; k++) worst = fmax(worst, res->residual[k]);
       AB_TRY(ab_modal_classify(ctx, res, M, dof_kind));
     }
     sw->max_residual = fmax(sw->max_residual, worst);
-    if (i > 0) { /* M X of this point's modes, for the MAC and the branch signs */
-      if (use_fast && rb_used) {
-        memcpy(MX, rb.MX, (size_t)n * nsolve * sizeof *MX);
-      } else {
-        for (int j = 0; j < res->n && j < nsolve; j++)
-          ab_fem_matrix_mult(M, 1.0, res->shape + (size_t)j * n, 0.0, MX + (size_t)j * n);
-      }
-    }
     AB_CHECK(res->n >= nb, AB_E_NO_CONVERGENCE, "sweep point %d (Omega = %g rad/s, H = %g): only %d of %d modes found", i + 1,
              Oi, Hi, res->n, nb);
+    nj = res->n < nsolve ? res->n : nsolve;
     if (i == 0) {
       for (int b = 0; b < nb; b++) {
         assign[b] = b;
@@ -404,10 +482,18 @@ ab_status ab_modal_sweep_run(ab_ctx *ctx, ab_modal_sym *sym, const ab_fem_matrix
         sw->kind[b] = res->kind[b];
       }
     } else {
-      /* MAC matrix between the previous branch shapes and the new modes: (P^T M X)^2, shapes M-normalised */
-      int nj = res->n < nsolve ? res->n : nsolve;
-      cblas_dgemm(CblasColMajor, CblasTrans, CblasNoTrans, nb, nj, n, 1.0, prev, n, MX, n, 0.0, macm, nb);
-      for (int q = 0; q < nb * nj; q++) macm[q] *= macm[q];
+      /* dots = P^T M X between the previous branch shapes and the new modes (all M-normalised); MAC = dots^2.
+       * Reduced point: X = V Y and P^T M V = (MV^T P)^T, so dots = C^T Y with C = MV^T P (C = the previous point's
+       * coefficients when that point was reduced too): no n-sized work. */
+      if (rb_used) {
+        if (!prev_coef)
+          cblas_dgemm(CblasColMajor, CblasTrans, CblasNoTrans, rb.p, nb, n, 1.0, rb.MV, n, prev, n, 0.0, prevc, rb.pmax);
+        cblas_dgemm(CblasColMajor, CblasTrans, CblasNoTrans, nb, nj, rb.p, 1.0, prevc, rb.pmax, rb.Y, rb.p, 0.0, dots, nb);
+      } else {
+        for (int j = 0; j < nj; j++) ab_fem_matrix_mult(M, 1.0, res->shape + (size_t)j * n, 0.0, MX + (size_t)j * n);
+        cblas_dgemm(CblasColMajor, CblasTrans, CblasNoTrans, nb, nj, n, 1.0, prev, n, MX, n, 0.0, dots, nb);
+      }
+      for (int q = 0; q < nb * nj; q++) macm[q] = dots[q] * dots[q];
       for (int j = 0; j < nsolve; j++) taken[j] = 0;
       for (int b = 0; b < nb; b++) assign[b] = -1;
       for (int round = 0; round < nb; round++) { /* greedy: the largest remaining MAC first */
@@ -415,7 +501,7 @@ ab_status ab_modal_sweep_run(ab_ctx *ctx, ab_modal_sym *sym, const ab_fem_matrix
         int bb = -1, bj = -1;
         for (int b = 0; b < nb; b++) {
           if (assign[b] >= 0) continue;
-          for (int j = 0; j < res->n && j < nsolve; j++) {
+          for (int j = 0; j < nj; j++) {
             if (taken[j]) continue;
             if (macm[(size_t)j * nb + b] > best) {
               best = macm[(size_t)j * nb + b];
@@ -432,20 +518,26 @@ ab_status ab_modal_sweep_run(ab_ctx *ctx, ab_modal_sym *sym, const ab_fem_matrix
     }
     for (int b = 0; b < nb; b++) {
       int j = assign[b];
-      const double *xj = res->shape + (size_t)j * n;
-      double *pb = prev + (size_t)b * n;
       double sign = 1.0;
       if (i > 0) { /* keep a consistent sign along the branch */
-        double d = cblas_ddot(n, pb, 1, MX + (size_t)j * n, 1);
-        if (d < 0) sign = -1.0;
+        if (dots[(size_t)j * nb + b] < 0) sign = -1.0;
         if (sw->mac[(size_t)i * nb + b] < o.mac_warn) sw->n_weak++;
       }
-      for (int k = 0; k < n; k++) pb[k] = sign * xj[k];
+      if (rb_used) {
+        const double *yj = rb.Y + (size_t)j * rb.p;
+        double *cb = prevc + (size_t)b * rb.pmax;
+        for (int q = 0; q < rb.p; q++) cb[q] = sign * yj[q];
+      } else {
+        const double *xj = res->shape + (size_t)j * n;
+        double *pb = prev + (size_t)b * n;
+        for (int k = 0; k < n; k++) pb[k] = sign * xj[k];
+      }
       sw->omega[(size_t)i * nb + b] = res->omega[j];
       sw->zeta[(size_t)i * nb + b] = res->zeta ? res->zeta[j] : 0.0;
       memcpy(sw->energy + ((size_t)i * nb + b) * AB_BEAM_NKIND, res->energy + (size_t)j * AB_BEAM_NKIND,
              AB_BEAM_NKIND * sizeof(double));
     }
+    prev_coef = rb_used;
     if (i == 0) sw->seconds_first = now_seconds() - t0;
   }
 
@@ -503,6 +595,8 @@ cleanup:
   ab_free(prev);
   ab_free(MX);
   ab_free(macm);
+  ab_free(dots);
+  ab_free(prevc);
   ab_free(taken);
   ab_free(assign);
   ab_free(xs);

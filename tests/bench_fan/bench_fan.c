@@ -1,7 +1,9 @@
 /* Benchmark: a fan-diagram sweep without re-assembly (K(Omega) = H Ke + Omega^2 Komega, symbolic factorisation once).
  * Issue target: a 50-element blade, 100 rotor speeds, 12 modes: the whole sweep under 0.2 s on one core (process start
  * excluded); per-point cost at most 1/20 of a fresh single-speed solve (assembly + analysis + factorisation + eigen).
- * Usage: bench_fan [MODEL.yaml] (default: the uniform Wright beam built in code). Prints its figures. */
+ * Usage: bench_fan [MODEL.yaml] [POINTS] [REPS] [nofull]  (defaults: examples/bo105.yaml, 100, 5; "nofull" skips the
+ * comparison sweep with a full solve at every point, for profiling: valgrind --tool=callgrind bench_fan MODEL 20 1 nofull).
+ * Prints its figures. */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <stdio.h>
@@ -44,9 +46,14 @@ int main(int argc, char **argv) {
   ab_modal_sym *sym = NULL;
   ab_modal_sweep *sw = NULL;
   ab_modal_result *res = NULL;
-  const int np = 100, ne = 50, nm = 12, reps = 5;
-  double Om[100], H[100], t_fresh = 1e30, t_sweep = 1e30, w_fresh = 1e30, w_sweep = 1e30;
+  const int ne = 50, nm = 12;
+  const int np = argc > 2 ? atoi(argv[2]) : 100, reps = argc > 3 ? atoi(argv[3]) : 5, cmp = !(argc > 4);
+  double Om[1000], H[1000], t_fresh = 1e30, t_sweep = 1e30, w_fresh = 1e30, w_sweep = 1e30;
   const char *path = argc > 1 ? argv[1] : "examples/bo105.yaml";
+  if (np < 3 || np > 1000 || reps < 1) {
+    fprintf(stderr, "bench_fan: POINTS must be 3..1000 and REPS >= 1\n");
+    return 1;
+  }
   ab_ctx_create(&ctx);
   if (ab_input_model_read(ctx, path, &model) != AB_OK) {
     print_err(ctx);
@@ -107,7 +114,7 @@ int main(int argc, char **argv) {
   printf("  weak MAC steps: %d, crossings found: %d, full solves %d of %d points, basis %d vectors, max residual %.2e\n",
          sw->n_weak, sw->n_crossings, sw->n_full, np, sw->basis_size, sw->max_residual);
   /* accuracy of the fast path: the same sweep with a full solve at every point */
-  {
+  if (cmp) {
     ab_modal_sweep *full = NULL;
     ab_modal_sweep_opts fo = so;
     double worst = 0, wmac = 1;
