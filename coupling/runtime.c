@@ -40,19 +40,9 @@ void ab_coupling_runtime_destroy(ab_coupling_runtime **rt) {
 }
 
 /* ---- airfoil tables in memory (ab_input_c81_create; no file) --------------------------------------- */
-/* The export lists angles in deg, written as alpha_rad / AB_DEG of the angles the C81 reader made from a file's
- * decimal fields (deg * AB_DEG). The shortest decimal that gives the listed value back recovers that field, and
- * deg * AB_DEG of it the reader's angle bit for bit (deg * AB_DEG of the listed value may differ by an ulp). */
-static double rad_as_read(double deg) {
-  for (int p = 1; p <= 17; p++) {
-    char t[40];
-    snprintf(t, sizeof t, "%.*g", p, deg);
-    const double d = strtod(t, NULL);
-    if ((d * AB_DEG) / AB_DEG == deg) return d * AB_DEG;
-  }
-  return deg * AB_DEG;
-}
-
+/* The export lists angles in deg, alpha_rad / AB_DEG of the C81 reader's angles (deg * AB_DEG of a file's decimal
+ * field); deg * AB_DEG of the listed value gives the reader's angle back bit for bit (tests/export/test_runtime.c:
+ * the example tables and two-decimal angles over -180..180). */
 static ab_status build_table(ab_ctx *ctx, const ab_exp_airfoil *a, const char *src, ab_input_c81 **out) {
   ab_status st = AB_OK;
   ab_input_c81_block b[3];
@@ -64,7 +54,7 @@ static ab_status build_table(ab_ctx *ctx, const ab_exp_airfoil *a, const char *s
     b[k].mach = t->mach;
     b[k].val = t->val;
     AB_ALLOC(b[k].alpha, t->n_alpha > 0 ? t->n_alpha : 1);
-    for (int i = 0; i < t->n_alpha; i++) b[k].alpha[i] = rad_as_read(t->alpha[i]);
+    for (int i = 0; i < t->n_alpha; i++) b[k].alpha[i] = t->alpha[i] * AB_DEG;
   }
   AB_TRY(ab_input_c81_create(ctx, src, a->name, b, out));
 cleanup:

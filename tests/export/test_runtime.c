@@ -352,21 +352,61 @@ static void test_tables_bitwise(ab_ctx *ctx, const ab_input_model *model) {
                   model->aero.airfoils[i].path);
     if (!f) continue;
     const ab_input_c81 *m = ra->tables[i];
-    int naive = 0, n = 0;
+    int n = 0;
     const ab_input_c81_block *fb[3] = {&f->cl, &f->cd, &f->cm}, *mb[3] = {&m->cl, &m->cd, &m->cm};
-    for (int b = 0; b < 3; b++)
-      for (int k = 0; k < fb[b]->n_alpha; k++, n++) naive += (fb[b]->alpha[k] / AB_DEG) * AB_DEG != fb[b]->alpha[k];
+    for (int b = 0; b < 3; b++) n += fb[b]->n_alpha;
     if (ab_test_verbose() || !same_block(fb[0], mb[0]) || !same_block(fb[1], mb[1]) || !same_block(fb[2], mb[2]))
       printf("  tables: CL %d, CD %d, CM %d (1 = same); names \"%s\" (file) / \"%s\" (runtime)\n",
              same_block(fb[0], mb[0]), same_block(fb[1], mb[1]), same_block(fb[2], mb[2]), f->name, m->name);
-    AB_TEST_CHECK(
-        same_block(fb[0], mb[0]) && same_block(fb[1], mb[1]) && same_block(fb[2], mb[2]),
-        "airfoil \"%s\": in-memory CL, CD, CM tables bit-identical to the C81 reader's (%d of %d angles would "
-        "be an ulp off through deg * AB_DEG of the export's deg)",
-        m->name, naive, n);
+    AB_TEST_CHECK(same_block(fb[0], mb[0]) && same_block(fb[1], mb[1]) && same_block(fb[2], mb[2]),
+                  "airfoil \"%s\": in-memory CL, CD, CM tables (%d angles, Mach numbers, values) bit-identical to the "
+                  "C81 reader's",
+                  m->name, n);
     ab_input_c81_destroy(&f);
   }
   ab_coupling_runtime_destroy(&rt);
+}
+
+/* angles with two decimals over -180..180 deg (as C81 files list them), through an export: the runtime holds the
+ * C81 reader's angles (deg * AB_DEG of the decimal) bit for bit */
+static void test_angles_as_read(ab_ctx *ctx) {
+  ab_exp e;
+  memset(&e, 0, sizeof e);
+  ab_ctx_clear(ctx);
+  if (ab_exp_read(ctx, EXPORT, &e) != AB_OK || e.naf < 1) {
+    AB_TEST_CHECK(0, "re-read %s: %s", EXPORT, first_error(ctx));
+    ab_exp_clear(&e);
+    return;
+  }
+  ab_exp_table *t = &e.af[0].t[0];
+  const int n = t->n_alpha;
+  double *dec = malloc((size_t)n * sizeof *dec);
+  unsigned seed = 12345u;
+  for (int i = 0; i < n; i++) {
+    /* increasing two-decimal angles from -180 to 180 with pseudo-random spacing */
+    seed = seed * 1103515245u + 12345u;
+    char b[32];
+    const double target = -180.0 + 360.0 * (i + 0.1 + 0.8 * (double)(seed >> 16 & 0x7fff) / 32768.0) / n;
+    snprintf(b, sizeof b, "%.2f", i == 0 ? -180.0 : (i == n - 1 ? 180.0 : target));
+    dec[i] = strtod(b, NULL);
+    t->alpha[i] = (dec[i] * AB_DEG) / AB_DEG; /* what an export of a C81 file holding dec[i] lists */
+  }
+  ab_status st = ab_exp_write_json(ctx, &e, "rt_angles.json");
+  ab_exp_clear(&e);
+  ab_coupling_runtime *rt = NULL;
+  if (st == AB_OK) st = ab_coupling_runtime_load(ctx, "rt_angles.json", NULL, &rt);
+  AB_TEST_CHECK(st == AB_OK && rt, "export with edited CL angles loads: %s", first_error(ctx));
+  if (rt) {
+    const ab_input_c81 *m = ab_coupling_runtime_rotor(rt)->model->aero.tables[0];
+    int same = m->cl.n_alpha == n;
+    for (int i = 0; same && i < n; i++) same = m->cl.alpha[i] == dec[i] * AB_DEG;
+    AB_TEST_CHECK(same,
+                  "%d CL angles with two decimals: the runtime's are the C81 reader's (deg * AB_DEG), bit for bit", n);
+  }
+  free(dec);
+  ab_coupling_runtime_destroy(&rt);
+  remove("rt_angles.json");
+  ab_ctx_clear(ctx);
 }
 
 /* ab_input_c81_create: copies, and each error path with its message */
@@ -512,6 +552,7 @@ int main(int argc, char **argv) {
     test_input_history(ctx);
     test_rotor_set_omega(ctx, model);
     test_tables_bitwise(ctx, model);
+    test_angles_as_read(ctx);
     test_c81_create(ctx);
     test_strace(argv[0]);
   }
