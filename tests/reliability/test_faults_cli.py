@@ -19,6 +19,7 @@ passed = failed = xfailed = 0
 
 # case name -> short description of the open bug (docs/reliability.md "Open findings")
 KNOWN = {
+    "zero-stiffness span, fan": "fan sweeps exit 0 with 0 Hz modes at rest and -Omega axial 'modes' (no structural check)",
 }
 
 
@@ -101,6 +102,8 @@ fault("zero-stiffness span, coriolis", ["modes", zs, "--rpm", "300", "--modes", 
 # a zero-stiffness span is a modelling error whatever the rotor speed (lead's decision, issue 8): turning, on either
 # path, the structural check of the blade at rest runs first and gives the message of the solve at rest, word for word
 fault("zero-stiffness span, 300 rpm", ["modes", zs, "--rpm", "300", "--modes", "4"], ["singular"])
+# the fan diagram sweeps the same blade: it must refuse it the same way (open: cmd_fan.c has no such check)
+fault("zero-stiffness span, fan", ["fan", zs, "--rpm", "0:300:4", "--modes", "4"], ["singular"])
 rest = run(["modes", zs, "--rpm", "0", "--modes", "4"])[2]
 for extra in (["--rpm", "300"], ["--rpm", "300", "--coriolis"], ["--rpm", "0", "--coriolis"]):
     err = run(["modes", zs, "--modes", "4"] + extra)[2]
