@@ -56,6 +56,7 @@ typedef struct rbasis {
   double *A, *Y, *w;              /* p x p matrix, p x nsolve eigenvectors, eigenvalues */
   double *C, *T;                  /* 3 pmax x nsolve, pmax x nsolve */
   double *D;                      /* n x nsolve: derivative directions (basis enrichment) */
+  double *td, *te, *tau;          /* tridiagonal form of the p x p matrix (dsytrd) */
   double *work, *tmp, *tmp2;
   int *iwork, *isuppz, lwork, liwork;
 } rbasis;
@@ -80,6 +81,9 @@ static void rbasis_clear(rbasis *b) {
   ab_free(b->C);
   ab_free(b->T);
   ab_free(b->D);
+  ab_free(b->td);
+  ab_free(b->te);
+  ab_free(b->tau);
   ab_free(b->work);
   ab_free(b->tmp);
   ab_free(b->tmp2);
@@ -122,12 +126,24 @@ static ab_status rbasis_init(ab_ctx *ctx, rbasis *b, const ab_modal_sym *s, cons
   AB_ALLOC(b->tmp, b->n);
   AB_ALLOC(b->tmp2, b->n);
   AB_ALLOC(b->isuppz, 2 * pmax);
-  /* workspace query for the largest basis, so no allocation happens per point */
-  info = LAPACKE_dsyevr_work(LAPACK_COL_MAJOR, 'V', 'A', 'U', pmax, b->A, pmax, 0.0, 0.0, 1, nsolve, 0.0, &m, b->w, b->Y,
-                             pmax, b->isuppz, &wq, -1, &iq, -1);
-  AB_CHECK(info == 0, AB_E_LIBRARY, "LAPACK dsyevr workspace query failed (info %d)", info);
-  b->lwork = (int)wq + 1;
-  b->liwork = iq + 1;
+  AB_ALLOC(b->td, pmax);
+  AB_ALLOC(b->te, pmax);
+  AB_ALLOC(b->tau, pmax);
+  /* workspace queries (dsytrd, dstemr, dormtr) for the largest basis, so no allocation happens per point */
+  {
+    lapack_logical tryrac = 1;
+    info = LAPACKE_dsytrd_work(LAPACK_COL_MAJOR, 'U', pmax, b->A, pmax, b->td, b->te, b->tau, &wq, -1);
+    AB_CHECK(info == 0, AB_E_LIBRARY, "LAPACK dsytrd workspace query failed (info %d)", info);
+    b->lwork = (int)wq + 1;
+    info = LAPACKE_dstemr_work(LAPACK_COL_MAJOR, 'V', 'I', pmax, b->td, b->te, 0.0, 0.0, 1, nsolve, &m, b->w, b->Y, pmax,
+                               nsolve, b->isuppz, &tryrac, &wq, -1, &iq, -1);
+    AB_CHECK(info == 0, AB_E_LIBRARY, "LAPACK dstemr workspace query failed (info %d)", info);
+    if ((int)wq + 1 > b->lwork) b->lwork = (int)wq + 1;
+    b->liwork = iq + 1;
+    info = LAPACKE_dormtr_work(LAPACK_COL_MAJOR, 'L', 'U', 'N', pmax, nsolve, b->A, pmax, b->tau, b->Y, pmax, &wq, -1);
+    AB_CHECK(info == 0, AB_E_LIBRARY, "LAPACK dormtr workspace query failed (info %d)", info);
+    if ((int)wq + 1 > b->lwork) b->lwork = (int)wq + 1;
+  }
   AB_ALLOC(b->work, b->lwork);
   AB_ALLOC(b->iwork, b->liwork);
 cleanup:
@@ -258,9 +274,20 @@ static double rbasis_solve(rbasis *b, double H, double Omega, ab_modal_result *r
   if (p < ns) return -1;
   for (int c = 0; c < p; c++)
     for (int r = 0; r <= c; r++) b->A[r + (size_t)c * p] = H * b->Ker[r + (size_t)c * P] + om2 * b->Kwr[r + (size_t)c * P];
-  info = LAPACKE_dsyevr_work(LAPACK_COL_MAJOR, 'V', 'A', 'U', p, b->A, p, 0.0, 0.0, 1, ns, 0.0, &m, b->w, b->Y, p,
-                             b->isuppz, b->work, b->lwork, b->iwork, b->liwork);
+  /* the lowest ns pairs: Householder tridiagonalisation, MRRR on the wanted index range (dstemr, high relative
+   * accuracy: Dhillon & Parlett 2004), back-transformation of those ns vectors only. (dsyevr with RANGE = 'I' goes
+   * through bisection and inverse iteration instead, slower here and, with the default tolerance, only absolutely
+   * accurate: the lowest eigenvalues of the graded projected matrix lose digits.) */
+  info = LAPACKE_dsytrd_work(LAPACK_COL_MAJOR, 'U', p, b->A, p, b->td, b->te, b->tau, b->work, b->lwork);
+  if (info != 0) return -1;
+  {
+    lapack_logical tryrac = 1;
+    info = LAPACKE_dstemr_work(LAPACK_COL_MAJOR, 'V', 'I', p, b->td, b->te, 0.0, 0.0, 1, ns, &m, b->w, b->Y, p, ns,
+                               b->isuppz, &tryrac, b->work, b->lwork, b->iwork, b->liwork);
+  }
   if (info != 0 || m < ns) return -1;
+  info = LAPACKE_dormtr_work(LAPACK_COL_MAJOR, 'L', 'U', 'N', p, ns, b->A, p, b->tau, b->Y, p, b->work, b->lwork);
+  if (info != 0) return -1;
   /* residuals: ||R c_k|| with c_k = (H y, Omega^2 y, -lambda_k y) interleaved per basis vector */
   for (int k = 0; k < ns; k++) {
     const double *y = b->Y + (size_t)k * p;
