@@ -109,6 +109,54 @@ static void test_get_cache(ab_ctx *ctx, ab_coupling_integrator integ) {
   ab_coupling_runtime_destroy(&rt);
 }
 
+/* get() between set_* and step, or not at all: the same trajectory bit for bit (get only fills or reuses the
+ * evaluation cache; with REFRESH the cached evaluation is the refreshed derivative) */
+static void test_get_no_side_effect(ab_ctx *ctx) {
+  static const ab_coupling_input_history pol[3] = {AB_COUPLING_INPUT_KEEP, AB_COUPLING_INPUT_REFRESH,
+                                                   AB_COUPLING_INPUT_RESTART};
+  static const char *const pname[3] = {"keep", "refresh", "restart"};
+  for (int ig = 0; ig < 2; ig++)
+    for (int p = 0; p < 3; p++) {
+      ab_coupling_runtime *ra = NULL, *rb = NULL;
+      ab_coupling_runtime_opts o;
+      ab_coupling_runtime_opts_default(&o);
+      o.integrator = ig ? AB_COUPLING_RK4 : AB_COUPLING_ABM4;
+      o.input_history = pol[p];
+      ab_ctx_clear(ctx);
+      int ok = ab_coupling_runtime_load(ctx, EXPORT, &o, &ra) == AB_OK &&
+               ab_coupling_runtime_load(ctx, EXPORT, &o, &rb) == AB_OK;
+      ab_coupling_controls c0, c;
+      ab_coupling_hub h;
+      memset(&h, 0, sizeof h);
+      if (ok) ab_coupling_runtime_get_controls(ra, &c0);
+      for (int s = 0; s < 40 && ok; s++) {
+        ab_coupling_output out;
+        c = c0;
+        c.collective += 0.5 * AB_DEG * sin(0.2 * s);
+        h.rate[1] = 0.02 * cos(0.2 * s);
+        ab_coupling_runtime_set_controls(ra, &c);
+        ab_coupling_runtime_set_hub(ra, &h);
+        ab_coupling_runtime_set_controls(rb, &c);
+        ab_coupling_runtime_set_hub(rb, &h);
+        ok = ab_coupling_runtime_get(ctx, ra, &out) == AB_OK; /* ra reads between set and step, rb does not */
+        ok = ok && ab_coupling_runtime_step(ctx, ra) == AB_OK && ab_coupling_runtime_step(ctx, rb) == AB_OK;
+      }
+      const int ny = ok ? ab_coupling_runtime_n_state(ra) : 0;
+      double *ya = calloc((size_t)ny + 1, sizeof *ya), *yb = calloc((size_t)ny + 1, sizeof *yb);
+      if (ok) {
+        ab_coupling_runtime_state_get(ra, ya);
+        ab_coupling_runtime_state_get(rb, yb);
+      }
+      AB_TEST_CHECK(ok && memcmp(ya, yb, (size_t)ny * sizeof *ya) == 0,
+                    "%s, %s: get() between set and step leaves the trajectory bit-identical (40 steps): %s",
+                    ig ? "RK4" : "ABM4", pname[p], first_error(ctx));
+      free(ya);
+      free(yb);
+      ab_coupling_runtime_destroy(&ra);
+      ab_coupling_runtime_destroy(&rb);
+    }
+}
+
 /* ---- the multistep history at sampled inputs ------------------------------------------------------------- */
 enum { SCEN_CONST = 0, SCEN_STEP = 1, SCEN_SINE = 2 };
 
@@ -549,6 +597,7 @@ int main(int argc, char **argv) {
     AB_TEST_CHECK(ab_coupling_export_write(ctx, model, &eo, EXPORT, NULL) == AB_OK, "export: %s", first_error(ctx));
     test_get_cache(ctx, AB_COUPLING_ABM4);
     test_get_cache(ctx, AB_COUPLING_RK4);
+    test_get_no_side_effect(ctx);
     test_input_history(ctx);
     test_rotor_set_omega(ctx, model);
     test_tables_bitwise(ctx, model);
