@@ -210,14 +210,15 @@ static void chain_pattern_clear(chain_pattern *cp) {
 static ab_status chain_pattern_build(ab_ctx *ctx, const ab_beam *b, chain_pattern *cp) {
   ab_status st = AB_OK;
   int nd = b->ndof_el, n = ab_fem_dofmap_n_free(b->map), ne = b->n_el;
-  int *cnt = NULL, *first = NULL, *last = NULL, *idx = NULL;
+  int *first = NULL, *last = NULL, *idx = NULL, *mark = NULL, *at = NULL;
   memset(cp, 0, sizeof *cp);
   cp->n = n;
   AB_ALLOC(idx, (size_t)ne * nd);
   AB_ALLOC(first, n);
   AB_ALLOC(last, n);
-  AB_ALLOC(cnt, n);
-  for (int j = 0; j < n; j++) first[j] = -1;
+  AB_ALLOC(mark, n);
+  AB_ALLOC(at, n);
+  for (int j = 0; j < n; j++) first[j] = mark[j] = -1;
   for (int e = 0; e < ne; e++)
     for (int k = 0; k < nd; k++) {
       int r = ab_fem_dofmap_reduced(b->map, full_dof(b, e, k));
@@ -227,66 +228,54 @@ static ab_status chain_pattern_build(ab_ctx *ctx, const ab_beam *b, chain_patter
         last[r] = e;
       }
     }
-  /* column j: rows of the elements first[j]..last[j] (consecutive on the chain), deduplicated and sorted */
+  /* column j: rows of the elements first[j]..last[j] (consecutive on the chain), each once (mark[r] = the
+     column that took it: 2 j in the counting pass, 2 j + 1 in the filling pass), sorted */
   AB_ALLOC(cp->colptr, (size_t)n + 1);
-  {
-    size_t tot = 0;
-    for (int pass = 0; pass < 2; pass++) {
-      tot = 0;
-      for (int j = 0; j < n; j++) {
-        int buf[4 * AB_BEAM_ELEM_MAXDOF], nb = 0;
-        assert(first[j] >= 0 && last[j] - first[j] <= 3); /* unused DOFs are eliminated; a DOF joins <= 2 elements */
-        for (int e = first[j]; e <= last[j]; e++)
-          for (int k = 0; k < nd; k++) {
-            int r = idx[e * nd + k], dup = 0;
-            if (r < 0) continue;
-            for (int q = 0; q < nb; q++) dup |= buf[q] == r;
-            if (!dup) buf[nb++] = r;
-          }
-        for (int a = 1; a < nb; a++) /* insertion sort */
-          for (int c = a; c > 0 && buf[c - 1] > buf[c]; c--) {
-            int t = buf[c];
-            buf[c] = buf[c - 1];
-            buf[c - 1] = t;
-          }
-        if (pass == 0)
-          cp->colptr[j + 1] = cp->colptr[j] + nb;
-        else
-          memcpy(cp->rowind + cp->colptr[j], buf, (size_t)nb * sizeof *buf);
-        tot += (size_t)nb;
-      }
-      if (pass == 0) AB_ALLOC(cp->rowind, tot);
-    }
-  }
-  AB_ALLOC(cp->pos, (size_t)ne * nd * nd);
-  for (int e = 0; e < ne; e++)
-    for (int bcol = 0; bcol < nd; bcol++) {
-      int c = idx[e * nd + bcol];
-      for (int a = 0; a < nd; a++) {
-        int r = idx[e * nd + a], p = -1;
-        if (c >= 0 && r >= 0) {
-          int lo = cp->colptr[c], hi = cp->colptr[c + 1] - 1;
-          while (lo <= hi) {
-            int mid = (lo + hi) / 2;
-            if (cp->rowind[mid] < r)
-              lo = mid + 1;
-            else if (cp->rowind[mid] > r)
-              hi = mid - 1;
-            else {
-              p = mid;
-              break;
-            }
-          }
-          assert(p >= 0);
+  for (int pass = 0; pass < 2; pass++) {
+    for (int j = 0; j < n; j++) {
+      int buf[4 * AB_BEAM_ELEM_MAXDOF], nb = 0, stamp = 2 * j + pass;
+      assert(first[j] >= 0 && last[j] - first[j] <= 3); /* unused DOFs are eliminated; a DOF joins <= 2 elements */
+      for (int e = first[j]; e <= last[j]; e++)
+        for (int k = 0; k < nd; k++) {
+          int r = idx[e * nd + k];
+          if (r < 0 || mark[r] == stamp) continue;
+          mark[r] = stamp;
+          buf[nb++] = r;
         }
-        cp->pos[((size_t)e * nd + a) * nd + bcol] = p;
+      if (pass == 0) {
+        cp->colptr[j + 1] = cp->colptr[j] + nb;
+        continue;
       }
+      for (int a = 1; a < nb; a++) /* insertion sort */
+        for (int c = a; c > 0 && buf[c - 1] > buf[c]; c--) {
+          int t = buf[c];
+          buf[c] = buf[c - 1];
+          buf[c - 1] = t;
+        }
+      memcpy(cp->rowind + cp->colptr[j], buf, (size_t)nb * sizeof *buf);
     }
+    if (pass == 0) AB_ALLOC(cp->rowind, (size_t)cp->colptr[n]);
+  }
+  /* element positions, column by column: at[r] = position of row r in column c */
+  AB_ALLOC(cp->pos, (size_t)ne * nd * nd);
+  for (size_t k = 0; k < (size_t)ne * nd * nd; k++) cp->pos[k] = -1; /* eliminated rows and columns */
+  for (int c = 0; c < n; c++) {
+    for (int p = cp->colptr[c]; p < cp->colptr[c + 1]; p++) at[cp->rowind[p]] = p;
+    for (int e = first[c]; e <= last[c]; e++)
+      for (int bcol = 0; bcol < nd; bcol++) {
+        if (idx[e * nd + bcol] != c) continue;
+        for (int a = 0; a < nd; a++) {
+          int r = idx[e * nd + a];
+          if (r >= 0) cp->pos[((size_t)e * nd + a) * nd + bcol] = at[r];
+        }
+      }
+  }
 cleanup:
   ab_free(idx);
   ab_free(first);
   ab_free(last);
-  ab_free(cnt);
+  ab_free(mark);
+  ab_free(at);
   if (st != AB_OK) chain_pattern_clear(cp);
   return st;
 }

@@ -123,10 +123,12 @@ static int section_compliance(const ab_beam_sec *s, double C4[16], double Sinv[4
 
 /* Strains per unit end load at local coordinate s: E (4x6) = C4 Phi(s), G2 (2x6) = Sinv Gamma.
  * End-load order (N, Fv, Fw, T, Mv, Mw) = slot order. */
-static int strains_at(const ab_beam_elem_in *in, double L, double s, int iv, double E[24], double G2[12]) {
+static int strains_at(const ab_beam_elem_in *in, double L, double s, int iv, double E[24], double G2[12],
+                      ab_beam_sec *sec_out) {
   ab_beam_sec sec;
   double C4[16], Si[4];
   ab_beam_elem_section(in, s / L, iv, &sec, NULL);
+  if (sec_out) *sec_out = sec;
   if (section_compliance(&sec, C4, Si)) return 1;
   /* Phi: sigma = (N, mv, mw, T); N = P0; mv = P4 + (L-s) P1; mw = P5 + (L-s) P2; T = P3 */
   for (int i = 0; i < 4; i++) {
@@ -184,6 +186,7 @@ typedef struct elem_pts {
   double L, *xi, *wq;               /* points on [0, 1], weights summing to 1 (the quadrature's) */
   ab_beam_quad quad;                /* sub-intervals of the section table (beam_impl.h) */
   double E[NQ_MAX][24], G2[NQ_MAX][12];
+  ab_beam_sec sec[NQ_MAX]; /* the section at each point */
 } elem_pts;
 
 /* Returns 1 when a section is not positive definite, 2 when the element holds too many table stations. */
@@ -194,7 +197,7 @@ static int pts_setup(const ab_beam_elem_in *in, int nq, elem_pts *p) {
   p->wq = p->quad.w;
   p->L = in->r1 - in->r0;
   for (int k = 0; k < p->nq; k++)
-    if (strains_at(in, p->L, p->xi[k] * p->L, p->quad.iv[k], p->E[k], p->G2[k])) return 1;
+    if (strains_at(in, p->L, p->xi[k] * p->L, p->quad.iv[k], p->E[k], p->G2[k], &p->sec[k])) return 1;
   return 0;
 }
 
@@ -279,47 +282,87 @@ static int end_loads(const elem_pts *p, double K11[36], double KB[72]) {
   return 0;
 }
 
+/* Y (rows x 12) = X (rows x 6) KB with KB = K11 B^T (end_loads), using the structure of B^T: with Z = X K11,
+ * Y[:, 6 + k] = Z[:, k] and Y[:, k] = -Z[:, k], less L Z[:, v] (L Z[:, w]) in the lag (flap) rotation column.
+ * Exact zeros of X (uncoupled sections) are skipped. */
+static void times_kb(int rows, const double *X, const double K11[36], double L, double *Y) {
+  for (int i = 0; i < rows; i++) {
+    const double *x = X + 6 * i;
+    double z[6] = {0}, *y = Y + ND * i;
+    for (int k = 0; k < 6; k++) {
+      if (x[k] == 0) continue;
+      for (int j = 0; j < 6; j++) z[j] += x[k] * K11[k * 6 + j];
+    }
+    for (int k = 0; k < 6; k++) {
+      y[6 + k] = z[k];
+      y[k] = -z[k];
+    }
+    y[AB_BEAM_VS] -= L * z[AB_BEAM_V];
+    y[AB_BEAM_WS] -= L * z[AB_BEAM_W];
+  }
+}
+
 /* Shape functions at local fraction xi (Gauss point g, or g < 0 for any xi without slopes):
- * N (6x12, slot values), Ns (2x12, slopes v', w'; only for g >= 0). */
-static void shape_at(const elem_pts *p, const double KB[72], double xi, int g, double N[72], double Ns[24]) {
+ * N (6x12, slot values) = H KB + the rigid motion of the inboard node, Ns (2x12, slopes v', w'; only for g >= 0). */
+static void shape_at(const elem_pts *p, const double K11[36], double xi, int g, double N[72], double Ns[24]) {
   double H[36], Hs[12], w1[NQ_MAX], w2[NQ_MAX], x = xi * p->L;
   int_weights(p, xi, w1, w2);
   field(p, w1, w2, g, H, g >= 0 ? Hs : NULL);
-  for (int i = 0; i < 6; i++)
-    for (int j = 0; j < ND; j++) {
-      double v = 0;
-      for (int k = 0; k < 6; k++) v += H[i * 6 + k] * KB[k * ND + j];
-      N[i * ND + j] = v;
-    }
+  times_kb(6, H, K11, p->L, N);
   for (int k = 0; k < 6; k++) N[k * ND + k] += 1.0; /* rigid motion of the inboard node */
   N[AB_BEAM_V * ND + AB_BEAM_VS] += x;
   N[AB_BEAM_W * ND + AB_BEAM_WS] += x;
   if (g < 0) return;
-  for (int i = 0; i < 2; i++)
-    for (int j = 0; j < ND; j++) {
-      double v = 0;
-      for (int k = 0; k < 6; k++) v += Hs[i * 6 + k] * KB[k * ND + j];
-      Ns[i * ND + j] = v;
-    }
+  times_kb(2, Hs, K11, p->L, Ns);
   Ns[0 * ND + AB_BEAM_VS] += 1.0;
   Ns[1 * ND + AB_BEAM_WS] += 1.0;
 }
 
-/* out += w A^T X A for A (6x12), X (6x6); exact zeros of X and A are skipped (uncoupled sections) */
-static void add_atxa(double *out, const double *A, const double *X, double w) {
-  double XA[72] = {0};
-  for (int i = 0; i < 6; i++)
+/* A (rows x 12) by rows, its non-zeros only (an uncoupled section has 2-4 per row of the shape functions) */
+typedef struct sparse_rows {
+  int n[6];
+  int col[6][ND];
+  double val[6][ND];
+} sparse_rows;
+
+static void sparse_rows_set(const double *A, int rows, sparse_rows *s) {
+  for (int k = 0; k < rows; k++) {
+    int n = 0;
+    for (int j = 0; j < ND; j++)
+      if (A[k * ND + j] != 0) {
+        s->col[k][n] = j;
+        s->val[k][n++] = A[k * ND + j];
+      }
+    s->n[k] = n;
+  }
+}
+
+/* out += w A^T X A for A (6x12, by rows) and X (6x6): row i of XA = w X A, then out += A_i^T (XA)_i. The
+ * sums are those of the dense products in the same order (the skipped terms are exact zeros). */
+static void add_atxa(double *out, const sparse_rows *A, const double *X, double w) {
+  for (int i = 0; i < 6; i++) {
+    double xa[ND] = {0};
+    int any = 0;
     for (int k = 0; k < 6; k++) {
       double x = w * X[i * 6 + k];
       if (x == 0) continue;
-      for (int j = 0; j < ND; j++) XA[i * ND + j] += x * A[k * ND + j];
+      any = 1;
+      for (int q = 0; q < A->n[k]; q++) xa[A->col[k][q]] += x * A->val[k][q];
     }
-  for (int k = 0; k < 6; k++)
-    for (int i = 0; i < ND; i++) {
-      double a = A[k * ND + i];
-      if (a == 0) continue;
-      for (int j = 0; j < ND; j++) out[i * ND + j] += a * XA[k * ND + j];
+    if (!any) continue;
+    for (int q = 0; q < A->n[i]; q++) {
+      double a = A->val[i][q], *o = out + A->col[i][q] * ND;
+      for (int j = 0; j < ND; j++) o[j] += a * xa[j];
     }
+  }
+}
+
+/* out += w (a a^T) for the sparse row a */
+static void add_outer(double *out, const sparse_rows *A, int k, double w) {
+  for (int p = 0; p < A->n[k]; p++) {
+    double a = w * A->val[k][p], *o = out + A->col[k][p] * ND;
+    for (int q = 0; q < A->n[k]; q++) o[A->col[k][q]] += a * A->val[k][q];
+  }
 }
 
 /* First and second mass moments of the section about the shear-centre axis (the DOF axis):
@@ -389,8 +432,12 @@ ab_status ab_beam_elem_timoshenko(ab_ctx *ctx, const ab_beam_elem_in *in, ab_bea
            "are too small to be represented (a zero-stiffness span); check the section table between these radii",
            in->r0, in->r1);
 
-  memset(out, 0, sizeof *out);
+  /* only the ND x ND leading parts of the matrices are used (beam_impl.h: row-major ndof x ndof) */
   out->ndof = ND;
+  memset(out->M, 0, ND * ND * sizeof *out->M);
+  memset(out->Ke, 0, ND * ND * sizeof *out->Ke);
+  memset(out->Kw, 0, ND * ND * sizeof *out->Kw);
+  memset(out->G, 0, ND * ND * sizeof *out->G);
   for (int n = 0; n < 2; n++)
     for (int k = 0; k < 6; k++) {
       static const ab_beam_kind kinds[6] = {AB_BEAM_KIND_AXIAL,   AB_BEAM_KIND_LAG, AB_BEAM_KIND_FLAP,
@@ -400,66 +447,56 @@ ab_status ab_beam_elem_timoshenko(ab_ctx *ctx, const ab_beam_elem_in *in, ab_bea
       out->kind[6 * n + k] = kinds[k];
     }
 
-  /* Ke = B K11 B^T = (K11 B^T)^T ... : rows of B are columns of B^T; Ke_ij = sum_k B^T_ki KB_kj */
-  {
-    double Bt[72] = {0};
-    for (int k = 0; k < 6; k++) {
-      Bt[k * ND + 6 + k] = 1.0;
-      Bt[k * ND + k] = -1.0;
+  /* Ke = B K11 B^T = B KB: the outboard rows of B are the identity, the inboard ones minus the identity and
+     -L in (lag rotation, v) and (flap rotation, w) */
+  for (int k = 0; k < 6; k++)
+    for (int j = 0; j < ND; j++) {
+      out->Ke[(6 + k) * ND + j] = KB[k * ND + j];
+      out->Ke[k * ND + j] = -KB[k * ND + j];
     }
-    Bt[AB_BEAM_V * ND + AB_BEAM_VS] = -L;
-    Bt[AB_BEAM_W * ND + AB_BEAM_WS] = -L;
-    for (int i = 0; i < ND; i++)
-      for (int j = 0; j < ND; j++) {
-        double v = 0;
-        for (int k = 0; k < 6; k++) v += Bt[k * ND + i] * KB[k * ND + j];
-        out->Ke[i * ND + j] = v;
-      }
+  for (int j = 0; j < ND; j++) {
+    out->Ke[AB_BEAM_VS * ND + j] -= L * KB[AB_BEAM_V * ND + j];
+    out->Ke[AB_BEAM_WS * ND + j] -= L * KB[AB_BEAM_W * ND + j];
   }
 
+  /* one pass over the Gauss points: the section there (evaluated once, in pts_setup), its shape functions,
+     and every inertial and geometric term of M, G and Kw from them */
   for (int g = 0; g < p.nq; g++) {
     double x = L * p.xi[g], wg = L * p.wq[g];
     double N[72], Ns[24], A[72], Ms[36], Gs[36], Ks[36], S[3], Q[9];
-    double r = in->r0 + x, T, phip[ND], kap[2][ND];
-    const double *E = p.E[g];
-    ab_beam_sec sec;
-    ab_beam_elem_section(in, p.xi[g], p.quad.iv[g], &sec, NULL);
-    shape_at(&p, KB, p.xi[g], g, N, Ns);
+    double r = in->r0 + x, T, eA, kap[3 * ND]; /* kappa_v, kappa_w, phi' = tau per nodal DOF */
+    const ab_beam_sec *sec = &p.sec[g];
+    sparse_rows As, Nss;
+    shape_at(&p, K11, p.xi[g], g, N, Ns);
     /* z = (u, v, w, phi, -beta_w, beta_v) */
     memcpy(A, N, 4 * ND * sizeof *A);
     for (int j = 0; j < ND; j++) {
       A[4 * ND + j] = -N[AB_BEAM_WS * ND + j];
       A[5 * ND + j] = N[AB_BEAM_VS * ND + j];
     }
-    section_inertia(&sec, S, Q);
-    ab_beam_rigid_inertia(sec.m, S, Q, r, in->precone, Ms, Gs, Ks);
-    add_atxa(out->M, A, Ms, wg);
-    add_atxa(out->G, A, Gs, wg);
-    add_atxa(out->Kw, A, Ks, wg);
-    /* geometric stiffness of the centrifugal tension (per Omega^2) */
+    sparse_rows_set(A, 6, &As);
+    section_inertia(sec, S, Q);
+    ab_beam_rigid_inertia(sec->m, S, Q, r, in->precone, Ms, Gs, Ks);
+    add_atxa(out->M, &As, Ms, wg);
+    add_atxa(out->G, &As, Gs, wg);
+    add_atxa(out->Kw, &As, Ks, wg);
+    /* geometric stiffness of the centrifugal tension (per Omega^2): T (v'^2 + w'^2) / 2 */
     T = ab_beam_elem_tension(in, r);
-    for (int i = 0; i < ND; i++)
-      for (int j = 0; j < ND; j++) out->Kw[i * ND + j] += wg * T * (Ns[i] * Ns[j] + Ns[ND + i] * Ns[ND + j]);
-    /* strain fields per nodal DOF: phi' = tau, curvatures kappa_v, kappa_w (= beta') */
-    for (int j = 0; j < ND; j++) {
-      double vt = 0, vv = 0, vw = 0;
-      for (int k = 0; k < 6; k++) {
-        vt += E[3 * 6 + k] * KB[k * ND + j];
-        vv += E[1 * 6 + k] * KB[k * ND + j];
-        vw += E[2 * 6 + k] * KB[k * ND + j];
-      }
-      phip[j] = vt;
-      kap[0][j] = vv;
-      kap[1][j] = vw;
-    }
-    if (sec.kA2 != 0) /* tension-torsion (trapeze) T kA2 phi'^2 / 2 */
+    sparse_rows_set(Ns, 2, &Nss);
+    add_outer(out->Kw, &Nss, 0, wg * T);
+    add_outer(out->Kw, &Nss, 1, wg * T);
+    eA = sec->e_tc - sec->e_sc;
+    if (sec->kA2 == 0 && eA == 0) continue;
+    /* strain fields per nodal DOF: curvatures kappa_v, kappa_w (= beta') and phi' = tau (rows 1..3 of E) */
+    times_kb(3, p.E[g] + 6, K11, L, kap);
+    if (sec->kA2 != 0) /* tension-torsion (trapeze) T kA2 phi'^2 / 2 */
       for (int i = 0; i < ND; i++)
-        for (int j = 0; j < ND; j++) out->Kw[i * ND + j] += wg * T * sec.kA2 * phip[i] * phip[j];
-    if (sec.e_tc - sec.e_sc != 0) { /* - T e_A phi kappa_n, kappa_n = kappa_w cos theta - kappa_v sin theta */
-      double eA = sec.e_tc - sec.e_sc, ct = cos(sec.theta), st_ = sin(sec.theta);
+        for (int j = 0; j < ND; j++) out->Kw[i * ND + j] += wg * T * sec->kA2 * kap[2 * ND + i] * kap[2 * ND + j];
+    if (eA != 0) { /* - T e_A phi kappa_n, kappa_n = kappa_w cos theta - kappa_v sin theta */
+      double ct = cos(sec->theta), st_ = sin(sec->theta);
       for (int i = 0; i < ND; i++)
         for (int j = 0; j < ND; j++) {
-          double kni = kap[1][i] * ct - kap[0][i] * st_, knj = kap[1][j] * ct - kap[0][j] * st_;
+          double kni = kap[ND + i] * ct - kap[i] * st_, knj = kap[ND + j] * ct - kap[j] * st_;
           out->Kw[i * ND + j] -= wg * T * eA * (N[AB_BEAM_PHI * ND + i] * knj + kni * N[AB_BEAM_PHI * ND + j]);
         }
     }
@@ -472,11 +509,11 @@ void ab_beam_elem_timoshenko_interp(const ab_beam_elem_in *in, const double *q, 
   double L = in->r1 - in->r0, K11[36], KB[72], N[72], Ns[24], E[24], G2[12], w1[NQ_MAX], w2[NQ_MAX], H[36];
   int nq = in->n_gauss < 2 ? 2 : in->n_gauss > AB_BEAM_GAUSS_MAX ? AB_BEAM_GAUSS_MAX : in->n_gauss;
   elem_pts p;
-  if (!(L > 0) || pts_setup(in, nq, &p) || end_loads(&p, K11, KB) || strains_at(in, L, xi * L, -1, E, G2)) {
+  if (!(L > 0) || pts_setup(in, nq, &p) || end_loads(&p, K11, KB) || strains_at(in, L, xi * L, -1, E, G2, NULL)) {
     for (int i = 0; i < 8; i++) out[i] = NAN;
     return;
   }
-  shape_at(&p, KB, xi, -1, N, NULL);
+  shape_at(&p, K11, xi, -1, N, NULL);
   /* slopes: beta(x) + gamma(x), gamma from the shear compliance at x */
   int_weights(&p, xi, w1, w2);
   field(&p, w1, w2, -1, H, NULL);
@@ -542,21 +579,17 @@ static void mat3mul(const double *A, const double *B, double *C) {
     for (int j = 0; j < 3; j++) C[i * 3 + j] = A[i * 3] * B[j] + A[i * 3 + 1] * B[3 + j] + A[i * 3 + 2] * B[6 + j];
 }
 
-/* sum_ij Q_ij [e_i]x X [e_j]x */
+/* sum_ij Q_ij [e_i]x X [e_j]x. With ([e_i]x)_ac = -eps_aci: out_ab = sum eps_aci eps_dbj Q_ij X_cd, and for each a
+ * (b) only two (c, i) ((d, j)) pairs are non-zero: (a+1, a+2) with +1 and (a+2, a+1) with -1 (indices mod 3). */
 static void qsandwich(const double Q[9], const double X[9], double out[9]) {
-  memset(out, 0, 9 * sizeof *out);
-  for (int i = 0; i < 3; i++)
-    for (int j = 0; j < 3; j++) {
-      double ei[3] = {0}, ej[3] = {0}, Ci[9], Cj[9], T1[9], T2[9];
-      if (Q[i * 3 + j] == 0) continue;
-      ei[i] = 1;
-      ej[j] = 1;
-      crossmat(ei, Ci);
-      crossmat(ej, Cj);
-      mat3mul(Ci, X, T1);
-      mat3mul(T1, Cj, T2);
-      for (int k = 0; k < 9; k++) out[k] += Q[i * 3 + j] * T2[k];
+  for (int a = 0; a < 3; a++) {
+    int a1 = (a + 1) % 3, a2 = (a + 2) % 3;
+    for (int b = 0; b < 3; b++) {
+      int b1 = (b + 1) % 3, b2 = (b + 2) % 3; /* (d, j) = (b2, b1) with +1, (b1, b2) with -1 */
+      out[a * 3 + b] = Q[a2 * 3 + b1] * X[a1 * 3 + b2] - Q[a2 * 3 + b2] * X[a1 * 3 + b1] -
+                       Q[a1 * 3 + b1] * X[a2 * 3 + b2] + Q[a1 * 3 + b2] * X[a2 * 3 + b1];
     }
+  }
 }
 
 static void put_block(double *A6, int bi, int bj, const double *B, double s) {

@@ -4,3 +4,4 @@ ab_test(test_beam_timoshenko SOURCES test_beam_timoshenko.c LIBS ab_modal ab_bea
 ab_test(test_beam_assembly SOURCES test_beam_assembly.c LIBS ab_modal ab_beam ab::lapacke)
 ab_test(test_beam_examples SOURCES test_beam_examples.c LIBS ab_modal ab_beam ab_input ab::lapacke)
 ab_test(test_beam_gauss SOURCES test_beam_gauss.c LIBS ab_modal ab_beam ab_input ab::lapacke)
+ab_test(test_beam_elemref SOURCES test_beam_elemref.c LIBS ab_beam)

@@ -3,7 +3,9 @@
  * Euler-Bernoulli value (beta_1 L)^2 = 3.5160152685001512 (Blevins 1979 table 8-1), L = 1, m = 1, EI = 1.
  * A second pass solves the same problem with the rotational DOFs scaled by the element length
  * (x_rot' = x_rot h, i.e. D K D and D M D with D = diag(1, ..., 1/h)) to show what scaling does to the digits.
- * Usage: bench_modes [max_elements [timoshenko|flt]] (default 10000 timoshenko). Not a ctest.
+ * Usage: bench_modes [max_elements [timoshenko|flt [once]]] (default 10000 timoshenko). "once" runs only
+ * max_elements and skips the scaled pass (for callgrind: valgrind --tool=callgrind bench_modes 10000 timoshenko once).
+ * Not a ctest.
  * SPDX-License-Identifier: GPL-2.0-or-later */
 // clang-format off
 #define _POSIX_C_SOURCE 200809L
@@ -51,6 +53,7 @@ static ab_fem_matrix *scaled(ab_ctx *ctx, const ab_fem_matrix *A, const double *
 int main(int argc, char **argv) {
   const double exact = 3.5160152685001512;
   int sizes[3] = {100, 1000, 10000}, maxn = argc > 1 ? atoi(argv[1]) : 10000;
+  int once = argc > 3 && strcmp(argv[3], "once") == 0;
   ab_ctx *ctx = NULL;
   double t_prev = 0;
   int n_prev = 0;
@@ -74,6 +77,10 @@ int main(int argc, char **argv) {
     ab_modal_sym *s = NULL;
     ab_modal_result *r = NULL, *r2 = NULL;
     double t0, t1, t2, tf, te, err, err2 = NAN, mem, c0, c1, c2;
+    if (once) {
+      if (c > 0) break;
+      ne = maxn;
+    }
     if (ne > maxn) break;
     bf_uniform(&f, 0.0, 1.0, 1.0, 1.0, 100.0, 1.0, 1e4, 0.0, 1e-6, ne);
     ab_beam_opts_default(&o);
@@ -98,7 +105,7 @@ int main(int argc, char **argv) {
     te = r->stats.seconds_eigen;
     err = fabs(r->omega[0] - exact) / exact;
     mem = peak_mb(); /* before the scaled pass */
-    {                /* the same with rotations scaled by h */
+    if (!once) { /* the same with rotations scaled by h */
       int n = ab_beam_n_dof(b);
       double *d = malloc(sizeof(double) * (size_t)n), h = 1.0 / ne;
       ab_fem_matrix *M2, *K2, *W2;
