@@ -1,17 +1,16 @@
 /* aeroblade modes / check: rotating natural frequencies and mode shapes; model summary.
  * SPDX-License-Identifier: GPL-2.0-or-later */
 #define _POSIX_C_SOURCE 200809L
+#include <cjson/cJSON.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 
-#include <cjson/cJSON.h>
-
+#include "aero/ab_aero.h"
 #include "beam/ab_beam.h"
 #include "cli/cli.h"
-#include "aero/ab_aero.h"
 #include "cli/plot.h"
 #include "cli/struct_common.h"
 #include "input/ab_input.h"
@@ -24,7 +23,8 @@ static ab_status write_shapes(ab_ctx *ctx, const ab_beam *b, const ab_modal_resu
   const double *r = ab_beam_node_r(b);
   AB_TRY(ab_atomic_file_open(ctx, path, &af));
   f = ab_atomic_file_stream(af);
-  fprintf(f, "# aeroblade %s mode shapes at the structural nodes (mass-normalised, SI; phi in rad)\n", AB_VERSION_STRING);
+  fprintf(f, "# aeroblade %s mode shapes at the structural nodes (mass-normalised, SI; phi in rad)\n",
+          AB_VERSION_STRING);
   fprintf(f, "mode,label,freq_hz,r,u,v,w,phi,v_slope,w_slope\n");
   for (int k = 0; k < res->n; k++) {
     const double *x = res->shape + (size_t)k * res->n_dof;
@@ -43,7 +43,8 @@ cleanup:
 
 /* Mode shapes versus radius in three panels (flap w, lag v, torsion phi), interpolated with the element shape
  * functions; each mode scaled so its dominant component (by kind) peaks at +1. */
-static ab_status plot_shapes(ab_ctx *ctx, const ab_beam *b, const ab_modal_result *res, const char *path, const char *title) {
+static ab_status plot_shapes(ab_ctx *ctx, const ab_beam *b, const ab_modal_result *res, const char *path,
+                             const char *title) {
   ab_status st = AB_OK;
   const int np = 201, nm = res->n;
   const double *nr = ab_beam_node_r(b);
@@ -90,65 +91,6 @@ cleanup:
   ab_free(r);
   ab_free(val);
   ab_free(se);
-  return st;
-}
-
-/* Zero-frequency modes: a mechanism. Legitimate for an unsprung hinge (rigid modes: a warning); impossible for a
- * clamped root, where it means a singular stiffness (a span with ~zero stiffness or a missing constraint):
- * AB_E_SINGULAR, located at the section table. Rounding puts a true zero eigenvalue at ~ eps max_i K_ii / M_ii: below
- * 10 eps of that scale, omega^2 is zero. */
-static ab_status zero_modes(ab_ctx *ctx, const ab_input_model *model, const ab_beam *beam, const ab_modal_result *res,
-                            double H, double omega) {
-  ab_status st = AB_OK;
-  double sref = 0;
-  const ab_fem_matrix *Ke = ab_beam_Ke(beam), *Kw = ab_beam_Komega(beam), *Mm = ab_beam_M(beam);
-  for (int i = 0; i < ab_beam_n_dof(beam); i++) {
-    double mii = ab_fem_matrix_get(Mm, i, i);
-    double kii = H * ab_fem_matrix_get(Ke, i, i) + omega * omega * ab_fem_matrix_get(Kw, i, i);
-    if (mii > 0) sref = fmax(sref, fabs(kii) / mii);
-  }
-  for (int k = 0; k < res->n; k++) {
-    if (!(fabs(res->omega2[k]) <= 10 * 2.220446049250313e-16 * sref)) continue;
-    if (model->root.type == AB_INPUT_ROOT_CLAMPED) {
-      st = AB_ERR_AT(
-          ctx, AB_E_SINGULAR, model->sections.loc,
-          "the stiffness is singular: mode %d (%s) has zero frequency although the root is clamped: look for a "
-          "span with (near) zero EI_flap, EI_lag, GJ or EA in the section table, or a missing constraint",
-          k + 1, res->label[k]);
-      goto cleanup;
-    }
-    ab_warn_set(ctx, model->root.loc, "mode %d (%s) has zero frequency: a rigid-body mode of the unsprung hinge", k + 1,
-                res->label[k]);
-  }
-cleanup:
-  return st;
-}
-
-/* A clamped blade whose structural stiffness H Ke is singular (a span of ~zero stiffness) is a modelling error at any
- * rotor speed (lead's decision, issue 8): rotation hides it (centrifugal stiffening) or turns it into spurious roots
- * (spin softening of the free span: 0 Hz with damping -1 on the gyroscopic path, -Omega on the symmetric one). So a
- * solve that is not itself the undamped problem at rest is preceded by that problem (the solve of `--rpm 0`), with
- * zero_modes' test and message. That extra solve runs in a scratch context: if it fails, the real solve goes on and
- * reports its own problems. */
-static ab_status structural_check(ab_ctx *ctx, const ab_input_model *model, const ab_beam *beam,
-                                  const ab_modal_opts *mo, double H) {
-  ab_status st = AB_OK;
-  ab_ctx *scratch = NULL;
-  ab_modal_sym *sym = NULL;
-  ab_modal_result *res = NULL;
-  ab_modal_opts o = *mo;
-  if (model->root.type != AB_INPUT_ROOT_CLAMPED) return AB_OK;
-  if (ab_ctx_create(&scratch) != AB_OK) goto cleanup;
-  if (ab_modal_result_create(scratch, ab_beam_n_dof(beam), o.n_modes, &res) != AB_OK) goto cleanup;
-  if (ab_modal_sym_create(scratch, ab_beam_M(beam), ab_beam_Ke(beam), ab_beam_Komega(beam), &o, &sym) != AB_OK)
-    goto cleanup;
-  if (ab_modal_sym_solve(scratch, sym, H, 0.0, res) != AB_OK) goto cleanup;
-  if (ab_modal_classify(scratch, res, ab_beam_M(beam), ab_beam_dof_kind(beam)) != AB_OK) goto cleanup;
-  st = zero_modes(ctx, model, beam, res, H, 0.0);
-cleanup:
-  ab_modal_result_destroy(&res);
-  ab_modal_sym_destroy(&sym);
-  ab_ctx_destroy(&scratch);
   return st;
 }
 
@@ -210,7 +152,8 @@ int ab_cli_modes(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
   AB_TRY(ab_modal_result_create(ctx, ab_beam_n_dof(beam), n_modes, &res));
   /* gyroscopic/damped first-order solve with --coriolis, and automatically when the model has a lag damper
    * or structural damping (spec/cli.md, DESIGN.md "Modes") */
-  if (coriolis || damped || ab_beam_C(beam) || so.omega != 0.0) AB_TRY(structural_check(ctx, model, beam, &mo, so.H));
+  if (coriolis || damped || ab_beam_C(beam) || so.omega != 0.0)
+    AB_TRY(ab_modal_structural_check(ctx, model, beam, &mo, so.H));
   if (coriolis || damped || ab_beam_C(beam)) {
     AB_TRY(ab_modal_gyro_create(ctx, ab_beam_M(beam), ab_beam_Ke(beam), ab_beam_Komega(beam), ab_beam_G(beam),
                                 ab_beam_C(beam), &mo, &gyro));
@@ -221,7 +164,7 @@ int ab_cli_modes(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
     AB_TRY(ab_modal_sym_solve(ctx, sym, so.H, so.omega, res));
   }
   AB_TRY(ab_modal_classify(ctx, res, ab_beam_M(beam), ab_beam_dof_kind(beam)));
-  AB_TRY(zero_modes(ctx, model, beam, res, so.H, so.omega));
+  AB_TRY(ab_modal_zero_modes(ctx, model, beam, res, so.H, so.omega));
   if (shapes) AB_TRY(write_shapes(ctx, beam, res, ab_cli_out_path(c, shapes, buf, sizeof buf)));
   if (plot)
     AB_TRY(plot_shapes(ctx, beam, res, ab_cli_out_path(c, plot, buf, sizeof buf),
@@ -239,8 +182,9 @@ int ab_cli_modes(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
     cJSON_AddNumberToObject(o, "stiffness_factor", so.H);
     cJSON_AddBoolToObject(o, "coriolis", coriolis);
     for (int k = 0; k < res->n; k++)
-      cJSON_AddItemToArray(arr, ab_cli_mode_json(k + 1, res->label[k], res->kind[k], res->omega[k], res->zeta ? res->zeta[k] : 0.0,
-                                                 res->energy + (size_t)k * AB_BEAM_NKIND, so.omega, res->residual[k]));
+      cJSON_AddItemToArray(
+          arr, ab_cli_mode_json(k + 1, res->label[k], res->kind[k], res->omega[k], res->zeta ? res->zeta[k] : 0.0,
+                                res->energy + (size_t)k * AB_BEAM_NKIND, so.omega, res->residual[k]));
     cJSON_AddItemToObject(o, "modes", arr);
     if (shapes) cJSON_AddStringToObject(o, "shapes", ab_cli_out_path(c, shapes, buf, sizeof buf));
     if (plot) cJSON_AddStringToObject(o, "plot", ab_cli_out_path(c, plot, buf, sizeof buf));

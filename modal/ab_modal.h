@@ -97,6 +97,17 @@ ab_status ab_modal_solve(ab_ctx *ctx, const ab_fem_matrix *K, const ab_fem_matri
 /* Energy fractions, dominant kind, order and labels from the DOF kinds (beam). Modes must be sorted. */
 ab_status ab_modal_classify(ab_ctx *ctx, ab_modal_result *res, const ab_fem_matrix *M, const ab_beam_kind *dof_kind);
 
+/* Zero-frequency modes of res (solved at H, omega for model's beam; modal/check.c): for a clamped root a singular
+ * stiffness, AB_E_SINGULAR located at the section table ("the stiffness is singular: mode N (label) has zero
+ * frequency although the root is clamped ..."); for a hinged root a warning per rigid mode. */
+ab_status ab_modal_zero_modes(ab_ctx *ctx, const ab_input_model *model, const ab_beam *beam, const ab_modal_result *res,
+                              double H, double omega);
+/* A clamped blade's structural stiffness H Ke checked at rest (an undamped solve of mo->n_modes modes at Omega = 0,
+ * then ab_modal_zero_modes): call before any solve that is not itself that one (rotating, gyroscopic, sweeps,
+ * reduction), since rotation hides a zero-stiffness span or turns it into spurious roots. AB_OK for other roots. */
+ab_status ab_modal_structural_check(ab_ctx *ctx, const ab_input_model *model, const ab_beam *beam,
+                                    const ab_modal_opts *mo, double H);
+
 /* Modal assurance criterion between two shapes of length n, weighted by M (M may be NULL: plain). */
 double ab_modal_mac(int n, const double *a, const double *b, const ab_fem_matrix *M);
 

@@ -19,7 +19,6 @@ passed = failed = xfailed = 0
 
 # case name -> short description of the open bug (docs/reliability.md "Open findings")
 KNOWN = {
-    "zero-stiffness span, fan": "fan sweeps exit 0 with 0 Hz modes at rest and -Omega axial 'modes' (no structural check)",
 }
 
 
@@ -102,8 +101,11 @@ fault("zero-stiffness span, coriolis", ["modes", zs, "--rpm", "300", "--modes", 
 # a zero-stiffness span is a modelling error whatever the rotor speed (lead's decision, issue 8): turning, on either
 # path, the structural check of the blade at rest runs first and gives the message of the solve at rest, word for word
 fault("zero-stiffness span, 300 rpm", ["modes", zs, "--rpm", "300", "--modes", "4"], ["singular"])
-# the fan diagram sweeps the same blade: it must refuse it the same way (open: cmd_fan.c has no such check)
+# every command that builds modes of the blade refuses it the same way (modal/check.c ab_modal_structural_check,
+# called by the sweep of fan and hstudy and by the modal reduction of simulate, trim, hstudy --response and export)
 fault("zero-stiffness span, fan", ["fan", zs, "--rpm", "0:300:4", "--modes", "4"], ["singular"])
+fault("zero-stiffness span, hstudy", ["hstudy", zs, "--H", "0.5,1", "--modes", "4"], ["singular"])
+fault("zero-stiffness span, simulate", ["simulate", zs, "--revs", "1"], ["singular"])
 rest = run(["modes", zs, "--rpm", "0", "--modes", "4"])[2]
 for extra in (["--rpm", "300"], ["--rpm", "300", "--coriolis"], ["--rpm", "0", "--coriolis"]):
     err = run(["modes", zs, "--modes", "4"] + extra)[2]

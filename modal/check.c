@@ -1,0 +1,60 @@
+/* Structural sanity of a blade's stiffness: zero-frequency modes are a mechanism. Legitimate for an unsprung hinge
+ * (rigid modes: a warning); impossible for a clamped root, where they mean a singular stiffness (a span with ~zero
+ * stiffness or a missing constraint): AB_E_SINGULAR, located at the section table.
+ * SPDX-License-Identifier: GPL-2.0-or-later */
+#include <math.h>
+
+#include "modal/ab_modal.h"
+
+ab_status ab_modal_zero_modes(ab_ctx *ctx, const ab_input_model *model, const ab_beam *beam, const ab_modal_result *res,
+                              double H, double omega) {
+  ab_status st = AB_OK;
+  double sref = 0;
+  const ab_fem_matrix *Ke = ab_beam_Ke(beam), *Kw = ab_beam_Komega(beam), *Mm = ab_beam_M(beam);
+  /* rounding puts a true zero eigenvalue at ~ eps max_i K_ii / M_ii: below 10 eps of that scale, omega^2 is zero */
+  for (int i = 0; i < ab_beam_n_dof(beam); i++) {
+    double mii = ab_fem_matrix_get(Mm, i, i);
+    double kii = H * ab_fem_matrix_get(Ke, i, i) + omega * omega * ab_fem_matrix_get(Kw, i, i);
+    if (mii > 0) sref = fmax(sref, fabs(kii) / mii);
+  }
+  for (int k = 0; k < res->n; k++) {
+    if (!(fabs(res->omega2[k]) <= 10 * 2.220446049250313e-16 * sref)) continue;
+    if (model->root.type == AB_INPUT_ROOT_CLAMPED) {
+      st = AB_ERR_AT(ctx, AB_E_SINGULAR, model->sections.loc,
+                     "the stiffness is singular: mode %d (%s) has zero frequency although the root is clamped: look for a "
+                     "span with (near) zero EI_flap, EI_lag, GJ or EA in the section table, or a missing constraint",
+                     k + 1, res->label[k]);
+      goto cleanup;
+    }
+    ab_warn_set(ctx, model->root.loc, "mode %d (%s) has zero frequency: a rigid-body mode of the unsprung hinge", k + 1,
+                res->label[k]);
+  }
+cleanup:
+  return st;
+}
+
+/* A clamped blade whose structural stiffness H Ke is singular (a span of ~zero stiffness) is a modelling error at any
+ * rotor speed (issue 8): rotation hides it (centrifugal stiffening) or turns it into spurious roots (spin softening of
+ * the free span: 0 Hz with damping -1 on the gyroscopic path, -Omega on the symmetric one). So the undamped problem at
+ * rest is solved first with ab_modal_zero_modes' test and message. That solve runs in a scratch context: if it fails
+ * for another reason, the caller's own solve goes on and reports its problems. */
+ab_status ab_modal_structural_check(ab_ctx *ctx, const ab_input_model *model, const ab_beam *beam,
+                                    const ab_modal_opts *mo, double H) {
+  ab_status st = AB_OK;
+  ab_ctx *scratch = NULL;
+  ab_modal_sym *sym = NULL;
+  ab_modal_result *res = NULL;
+  if (model->root.type != AB_INPUT_ROOT_CLAMPED) return AB_OK;
+  if (ab_ctx_create(&scratch) != AB_OK) goto cleanup;
+  if (ab_modal_result_create(scratch, ab_beam_n_dof(beam), mo->n_modes, &res) != AB_OK) goto cleanup;
+  if (ab_modal_sym_create(scratch, ab_beam_M(beam), ab_beam_Ke(beam), ab_beam_Komega(beam), mo, &sym) != AB_OK)
+    goto cleanup;
+  if (ab_modal_sym_solve(scratch, sym, H, 0.0, res) != AB_OK) goto cleanup;
+  if (ab_modal_classify(scratch, res, ab_beam_M(beam), ab_beam_dof_kind(beam)) != AB_OK) goto cleanup;
+  st = ab_modal_zero_modes(ctx, model, beam, res, H, 0.0);
+cleanup:
+  ab_modal_result_destroy(&res);
+  ab_modal_sym_destroy(&sym);
+  ab_ctx_destroy(&scratch);
+  return st;
+}
