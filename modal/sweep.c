@@ -53,12 +53,12 @@ typedef struct rbasis {
   double *G[AB_BEAM_NKIND];       /* pmax x pmax */
   double *Gee, *Gew, *Gww, *Gmm;  /* pmax x pmax */
   double *Q, *R;                  /* n x 3 pmax, 3 pmax x 3 pmax (upper triangular) */
+  double *Hq, *zn;                /* 3 pmax x 3 nsolve block projections, 3 nsolve column norms */
   double *A, *Y, *w;              /* p x p matrix, p x nsolve eigenvectors, eigenvalues */
   double *C, *T;                  /* 3 pmax x nsolve, pmax x nsolve */
   double *D;                      /* n x nsolve: derivative directions (basis enrichment) */
-  double *td, *te, *tau;          /* tridiagonal form of the p x p matrix (dsytrd) */
   double *work, *tmp, *tmp2;
-  int *iwork, *isuppz, lwork, liwork;
+  int *iwork, lwork, liwork;
 } rbasis;
 
 static void rbasis_clear(rbasis *b) {
@@ -75,27 +75,34 @@ static void rbasis_clear(rbasis *b) {
   ab_free(b->Gmm);
   ab_free(b->Q);
   ab_free(b->R);
+  ab_free(b->Hq);
+  ab_free(b->zn);
   ab_free(b->A);
   ab_free(b->Y);
   ab_free(b->w);
   ab_free(b->C);
   ab_free(b->T);
   ab_free(b->D);
-  ab_free(b->td);
-  ab_free(b->te);
-  ab_free(b->tau);
   ab_free(b->work);
   ab_free(b->tmp);
   ab_free(b->tmp2);
   ab_free(b->iwork);
-  ab_free(b->isuppz);
 }
+
+/* Workspace written before it is read (every entry below the current basis size, every column before use):
+ * plain malloc, so a sweep does not pay for clearing megabytes it never touches (calloc zeroes reused heap). */
+#define ALLOC_UNINIT(p, n)                                                                         \
+  do {                                                                                             \
+    (p) = ab_malloc(ctx, (size_t)(n) * sizeof *(p));                                               \
+    if (!(p)) {                                                                                    \
+      st = AB_E_NOMEM;                                                                             \
+      goto cleanup;                                                                                \
+    }                                                                                              \
+  } while (0)
 
 static ab_status rbasis_init(ab_ctx *ctx, rbasis *b, const ab_modal_sym *s, const ab_beam_kind *kind, int nsolve,
                              int pmax) {
   ab_status st = AB_OK;
-  double wq;
-  int iq, info, m;
   b->n = s->n;
   b->M = s->M;
   b->Ke = s->Ke;
@@ -104,46 +111,33 @@ static ab_status rbasis_init(ab_ctx *ctx, rbasis *b, const ab_modal_sym *s, cons
   b->nsolve = nsolve;
   b->pmax = pmax;
   b->p = 0;
-  AB_ALLOC(b->V, (size_t)b->n * pmax);
-  AB_ALLOC(b->KeV, (size_t)b->n * pmax);
-  AB_ALLOC(b->KwV, (size_t)b->n * pmax);
-  AB_ALLOC(b->MV, (size_t)b->n * pmax);
-  AB_ALLOC(b->Ker, (size_t)pmax * pmax);
-  AB_ALLOC(b->Kwr, (size_t)pmax * pmax);
-  for (int k = 0; k < AB_BEAM_NKIND; k++) AB_ALLOC(b->G[k], (size_t)pmax * pmax);
-  AB_ALLOC(b->Gee, (size_t)pmax * pmax);
-  AB_ALLOC(b->Gew, (size_t)pmax * pmax);
-  AB_ALLOC(b->Gww, (size_t)pmax * pmax);
-  AB_ALLOC(b->Gmm, (size_t)pmax * pmax);
-  AB_ALLOC(b->Q, (size_t)b->n * 3 * pmax);
-  AB_ALLOC(b->R, (size_t)9 * pmax * pmax);
-  AB_ALLOC(b->A, (size_t)pmax * pmax);
-  AB_ALLOC(b->Y, (size_t)pmax * pmax);
+  ALLOC_UNINIT(b->V, (size_t)b->n * pmax);
+  ALLOC_UNINIT(b->KeV, (size_t)b->n * pmax);
+  ALLOC_UNINIT(b->KwV, (size_t)b->n * pmax);
+  ALLOC_UNINIT(b->MV, (size_t)b->n * pmax);
+  ALLOC_UNINIT(b->Ker, (size_t)pmax * pmax);
+  ALLOC_UNINIT(b->Kwr, (size_t)pmax * pmax);
+  for (int k = 0; k < AB_BEAM_NKIND; k++) ALLOC_UNINIT(b->G[k], (size_t)pmax * pmax);
+  ALLOC_UNINIT(b->Gee, (size_t)pmax * pmax);
+  ALLOC_UNINIT(b->Gew, (size_t)pmax * pmax);
+  ALLOC_UNINIT(b->Gww, (size_t)pmax * pmax);
+  ALLOC_UNINIT(b->Gmm, (size_t)pmax * pmax);
+  ALLOC_UNINIT(b->Q, (size_t)b->n * 3 * pmax);
+  ALLOC_UNINIT(b->R, (size_t)9 * pmax * pmax);
+  ALLOC_UNINIT(b->Hq, (size_t)9 * pmax * nsolve);
+  ALLOC_UNINIT(b->zn, (size_t)3 * nsolve);
+  ALLOC_UNINIT(b->A, (size_t)pmax * pmax);
+  ALLOC_UNINIT(b->Y, (size_t)pmax * pmax);
   AB_ALLOC(b->w, 3 * pmax);
-  AB_ALLOC(b->C, (size_t)3 * pmax * nsolve);
-  AB_ALLOC(b->T, (size_t)pmax * nsolve);
-  AB_ALLOC(b->D, (size_t)b->n * nsolve);
+  ALLOC_UNINIT(b->C, (size_t)3 * pmax * nsolve);
+  ALLOC_UNINIT(b->T, (size_t)pmax * nsolve);
+  ALLOC_UNINIT(b->D, (size_t)b->n * nsolve);
   AB_ALLOC(b->tmp, b->n);
   AB_ALLOC(b->tmp2, b->n);
-  AB_ALLOC(b->isuppz, 2 * pmax);
-  AB_ALLOC(b->td, pmax);
-  AB_ALLOC(b->te, pmax);
-  AB_ALLOC(b->tau, pmax);
-  /* workspace queries (dsytrd, dstemr, dormtr) for the largest basis, so no allocation happens per point */
-  {
-    lapack_logical tryrac = 1;
-    info = LAPACKE_dsytrd_work(LAPACK_COL_MAJOR, 'U', pmax, b->A, pmax, b->td, b->te, b->tau, &wq, -1);
-    AB_CHECK(info == 0, AB_E_LIBRARY, "LAPACK dsytrd workspace query failed (info %d)", info);
-    b->lwork = (int)wq + 1;
-    info = LAPACKE_dstemr_work(LAPACK_COL_MAJOR, 'V', 'I', pmax, b->td, b->te, 0.0, 0.0, 1, nsolve, &m, b->w, b->Y, pmax,
-                               nsolve, b->isuppz, &tryrac, &wq, -1, &iq, -1);
-    AB_CHECK(info == 0, AB_E_LIBRARY, "LAPACK dstemr workspace query failed (info %d)", info);
-    if ((int)wq + 1 > b->lwork) b->lwork = (int)wq + 1;
-    b->liwork = iq + 1;
-    info = LAPACKE_dormtr_work(LAPACK_COL_MAJOR, 'L', 'U', 'N', pmax, nsolve, b->A, pmax, b->tau, b->Y, pmax, &wq, -1);
-    AB_CHECK(info == 0, AB_E_LIBRARY, "LAPACK dormtr workspace query failed (info %d)", info);
-    if ((int)wq + 1 > b->lwork) b->lwork = (int)wq + 1;
-  }
+  /* dsyevd workspace for the largest basis (LAPACK's minimum for JOBZ = 'V': 1 + 6N + 2N^2 and 3 + 5N), so no
+   * allocation happens per point */
+  b->lwork = 1 + 6 * pmax + 2 * pmax * pmax;
+  b->liwork = 3 + 5 * pmax;
   AB_ALLOC(b->work, b->lwork);
   AB_ALLOC(b->iwork, b->liwork);
 cleanup:
@@ -159,34 +153,47 @@ static void mult_kind(const rbasis *b, int k, const double *x, double *y) {
     if ((int)b->kind[i] != k) y[i] = 0.0;
 }
 
-/* Append column z (length n) as column j of Z = Q R: two classical Gram-Schmidt passes against Q(:, 0:j); a column
- * already in the span to rounding (relative 1e-14: e.g. K x = lambda M x for an exact mode) leaves a zero column in Q
- * and a zero diagonal in R, so Z = Q R still holds to rounding. */
-static void qr_append(rbasis *b, const double *z, int j) {
+/* Orthogonalise the k new columns j0 .. j0+k-1 of Q (the raw columns of Z) into Z = Q R: two block classical
+ * Gram-Schmidt passes against Q(:, 0:j0) with BLAS-3 products, then two passes column by column within the block
+ * ("twice is enough": Giraud et al. 2005, "Rounding error analysis of the classical Gram-Schmidt orthogonalization
+ * process"). A column already in the span to rounding (relative 1e-14: e.g. K x = lambda M x for an exact mode)
+ * becomes a zero column of Q with a zero diagonal in R, so Z = Q R still holds to rounding. */
+static void qr_block(rbasis *b, int j0, int k) {
   int n = b->n, L = 3 * b->pmax;
-  double *q = b->Q + (size_t)j * n, *r = b->R + (size_t)j * L, nz, nq;
-  memcpy(q, z, (size_t)n * sizeof *q);
-  memset(r, 0, (size_t)L * sizeof *r);
-  nz = cblas_dnrm2(n, q, 1);
-  if (j > 0)
+  double *Z = b->Q + (size_t)j0 * n, *Rb = b->R + (size_t)j0 * L;
+  for (int i = 0; i < k; i++) {
+    b->zn[i] = cblas_dnrm2(n, Z + (size_t)i * n, 1);
+    memset(Rb + (size_t)i * L, 0, (size_t)(j0 + i + 1) * sizeof(double)); /* upper triangle only: dtrmm reads no more */
+  }
+  if (j0 > 0 && k > 0)
     for (int pass = 0; pass < 2; pass++) {
-      cblas_dgemv(CblasColMajor, CblasTrans, n, j, 1.0, b->Q, n, q, 1, 0.0, b->w, 1);
-      cblas_dgemv(CblasColMajor, CblasNoTrans, n, j, -1.0, b->Q, n, b->w, 1, 1.0, q, 1);
-      cblas_daxpy(j, 1.0, b->w, 1, r, 1);
+      cblas_dgemm(CblasColMajor, CblasTrans, CblasNoTrans, j0, k, n, 1.0, b->Q, n, Z, n, 0.0, b->Hq, j0);
+      cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, n, k, j0, -1.0, b->Q, n, b->Hq, j0, 1.0, Z, n);
+      for (int i = 0; i < k; i++) cblas_daxpy(j0, 1.0, b->Hq + (size_t)i * j0, 1, Rb + (size_t)i * L, 1);
     }
-  nq = cblas_dnrm2(n, q, 1);
-  if (nq > 1e-14 * nz) {
-    cblas_dscal(n, 1.0 / nq, q, 1);
-    r[j] = nq;
-  } else {
-    memset(q, 0, (size_t)n * sizeof *q);
+  for (int i = 0; i < k; i++) {
+    double *q = Z + (size_t)i * n, *r = Rb + (size_t)i * L, nq;
+    if (i > 0)
+      for (int pass = 0; pass < 2; pass++) {
+        cblas_dgemv(CblasColMajor, CblasTrans, n, i, 1.0, Z, n, q, 1, 0.0, b->w, 1);
+        cblas_dgemv(CblasColMajor, CblasNoTrans, n, i, -1.0, Z, n, b->w, 1, 1.0, q, 1);
+        cblas_daxpy(i, 1.0, b->w, 1, r + j0, 1);
+      }
+    nq = cblas_dnrm2(n, q, 1);
+    if (nq > 1e-14 * b->zn[i]) {
+      cblas_dscal(n, 1.0 / nq, q, 1);
+      r[j0 + i] = nq;
+    } else {
+      memset(q, 0, (size_t)n * sizeof *q);
+    }
   }
 }
 
 /* Add vectors (columns of X, n x k) to the basis: M-orthonormalise against it (two Gram-Schmidt passes),
  * drop those already in the span to rounding, extend the projections by one row and column each. */
 static void rbasis_add(rbasis *b, const double *X, int k) {
-  int n = b->n, P = b->pmax;
+  int n = b->n, P = b->pmax, p0 = b->p;
+  if (k > b->nsolve) k = b->nsolve; /* the block workspace Hq holds 3 nsolve columns */
   for (int j = 0; j < k && b->p < b->pmax; j++) {
     int c = b->p;
     double *v = b->V + (size_t)c * n, *mv = b->MV + (size_t)c * n, *kev = b->KeV + (size_t)c * n,
@@ -237,10 +244,11 @@ static void rbasis_add(rbasis *b, const double *X, int k) {
         b->G[kk][q + (size_t)c * P] = b->G[kk][c + (size_t)q * P] = d;
       }
     }
-    qr_append(b, kev, 3 * c);
-    qr_append(b, kwv, 3 * c + 1);
-    qr_append(b, mv, 3 * c + 2);
+    memcpy(b->Q + (size_t)3 * c * n, kev, (size_t)n * sizeof(double));
+    memcpy(b->Q + (size_t)(3 * c + 1) * n, kwv, (size_t)n * sizeof(double));
+    memcpy(b->Q + (size_t)(3 * c + 2) * n, mv, (size_t)n * sizeof(double));
   }
+  qr_block(b, 3 * p0, 3 * (b->p - p0));
 }
 
 /* Enrich the basis with the first-order change of the k modes X along the sweep direction dK = dH Ke + dW Komega
@@ -269,24 +277,16 @@ cleanup:
  * no labels: the sweep takes both from its full points) and their coefficients into b->Y (p x nsolve, x = V y).
  * Returns the largest residual, -1 on failure. */
 static double rbasis_solve(rbasis *b, double H, double Omega, ab_modal_result *res) {
-  int p = b->p, P = b->pmax, ns = b->nsolve, p3 = 3 * p, info, m = 0;
+  int p = b->p, P = b->pmax, ns = b->nsolve, p3 = 3 * p, info;
   double om2 = Omega * Omega, worst = 0;
   if (p < ns) return -1;
+  /* all p pairs by divide and conquer (dsyevd, in place in Y), the lowest ns used. Measured on the 36 x 36
+   * projected matrix of bench_fan (one thread): dsyevd 60 us, dsyev 64 us, dsyevr (MRRR, all) 108 us, dsytrd +
+   * dstemr (index range) + dormtr 98 us, dsyevr / dsyevx with an index range (bisection + inverse iteration at
+   * the accurate tolerance) 186 us; the lowest eigenvalue of a graded test matrix equally accurate in all. */
   for (int c = 0; c < p; c++)
-    for (int r = 0; r <= c; r++) b->A[r + (size_t)c * p] = H * b->Ker[r + (size_t)c * P] + om2 * b->Kwr[r + (size_t)c * P];
-  /* the lowest ns pairs: Householder tridiagonalisation, MRRR on the wanted index range (dstemr, high relative
-   * accuracy: Dhillon & Parlett 2004), back-transformation of those ns vectors only. (dsyevr with RANGE = 'I' goes
-   * through bisection and inverse iteration instead, slower here and, with the default tolerance, only absolutely
-   * accurate: the lowest eigenvalues of the graded projected matrix lose digits.) */
-  info = LAPACKE_dsytrd_work(LAPACK_COL_MAJOR, 'U', p, b->A, p, b->td, b->te, b->tau, b->work, b->lwork);
-  if (info != 0) return -1;
-  {
-    lapack_logical tryrac = 1;
-    info = LAPACKE_dstemr_work(LAPACK_COL_MAJOR, 'V', 'I', p, b->td, b->te, 0.0, 0.0, 1, ns, &m, b->w, b->Y, p, ns,
-                               b->isuppz, &tryrac, b->work, b->lwork, b->iwork, b->liwork);
-  }
-  if (info != 0 || m < ns) return -1;
-  info = LAPACKE_dormtr_work(LAPACK_COL_MAJOR, 'L', 'U', 'N', p, ns, b->A, p, b->tau, b->Y, p, b->work, b->lwork);
+    for (int r = 0; r <= c; r++) b->Y[r + (size_t)c * p] = H * b->Ker[r + (size_t)c * P] + om2 * b->Kwr[r + (size_t)c * P];
+  info = LAPACKE_dsyevd_work(LAPACK_COL_MAJOR, 'V', 'U', p, b->Y, p, b->w, b->work, b->lwork, b->iwork, b->liwork);
   if (info != 0) return -1;
   /* residuals: ||R c_k|| with c_k = (H y, Omega^2 y, -lambda_k y) interleaved per basis vector */
   for (int k = 0; k < ns; k++) {
