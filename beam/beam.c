@@ -619,17 +619,11 @@ ab_status ab_beam_create(ab_ctx *ctx, const ab_input_model *model, const ab_beam
       pc[j + 1] = (int)q;
     }
   }
-  /* each value array is released as soon as its matrix holds a copy (peak memory on fine meshes) */
-  AB_TRY(ab_fem_matrix_from_csc(ctx, cp.n, cp.colptr, cp.rowind, vM, &b->M));
-  ab_free(vM);
-  vM = NULL;
-  AB_TRY(ab_fem_matrix_from_csc(ctx, cp.n, cp.colptr, cp.rowind, vK, &b->Ke));
-  ab_free(vK);
-  vK = NULL;
-  AB_TRY(ab_fem_matrix_from_csc(ctx, cp.n, cp.colptr, cp.rowind, vW, &b->Kw));
-  ab_free(vW);
-  vW = NULL;
-  AB_TRY(ab_fem_matrix_from_csc(ctx, cp.n, cp.colptr, cp.rowind, vG, &b->G));
+  /* the matrices adopt the value arrays, trimmed to the compacted pattern (no copy, no fresh memory) */
+  AB_TRY(ab_fem_matrix_from_csc_take(ctx, cp.n, cp.colptr, cp.rowind, &vM, &b->M));
+  AB_TRY(ab_fem_matrix_from_csc_take(ctx, cp.n, cp.colptr, cp.rowind, &vK, &b->Ke));
+  AB_TRY(ab_fem_matrix_from_csc_take(ctx, cp.n, cp.colptr, cp.rowind, &vW, &b->Kw));
+  AB_TRY(ab_fem_matrix_from_csc_take(ctx, cp.n, cp.colptr, cp.rowind, &vG, &b->G));
   if (tC) AB_TRY(ab_fem_matrix_from_triplet(ctx, tC, &b->C));
   *beam = b;
   b = NULL;

@@ -66,6 +66,11 @@ ab_status ab_fem_matrix_from_triplet(ab_ctx *ctx, const ab_fem_triplet *t, ab_fe
 ab_status ab_fem_matrix_from_csc(ab_ctx *ctx, int n, const int *colptr, const int *rowind, const double *val,
                                  ab_fem_matrix **A);
 ab_status ab_fem_matrix_copy(ab_ctx *ctx, const ab_fem_matrix *A, ab_fem_matrix **B);
+/* As ab_fem_matrix_from_csc, but the values are adopted, not copied: *val (allocated with ab_malloc/ab_calloc,
+ * at least colptr[n] entries; a longer block is trimmed) belongs to the matrix on success and *val is set to
+ * NULL; on failure the caller still owns it. Saves the copy and its fresh memory on large assemblies. */
+ab_status ab_fem_matrix_from_csc_take(ab_ctx *ctx, int n, const int *colptr, const int *rowind, double **val,
+                                      ab_fem_matrix **A);
 /* Copy without the exact zeros of A (diagonal entries are always kept). For work on fixed values:
  * assembled matrices keep their zeros so that patterns do not depend on values. */
 ab_status ab_fem_matrix_copy_nonzero(ab_ctx *ctx, const ab_fem_matrix *A, ab_fem_matrix **B);

@@ -111,13 +111,9 @@ cleanup:
   return st;
 }
 
-ab_status ab_fem_matrix_from_csc(ab_ctx *ctx, int n, const int *colptr, const int *rowind, const double *val,
-                                 ab_fem_matrix **A) {
+/* CSC structure checks shared by from_csc and from_csc_take */
+static ab_status csc_check(ab_ctx *ctx, int n, const int *colptr, const int *rowind) {
   ab_status st = AB_OK;
-  ab_fem_matrix *m = NULL;
-  size_t nz;
-  AB_CHECK(A != NULL && colptr != NULL && n >= 0, AB_E_USAGE, "ab_fem_matrix_from_csc: bad arguments");
-  *A = NULL;
   AB_CHECK(colptr[0] == 0, AB_E_USAGE, "CSC column pointer must start at 0, got %d", colptr[0]);
   for (int c = 0; c < n; c++) {
     AB_CHECK(colptr[c + 1] >= colptr[c], AB_E_USAGE, "CSC column pointer decreases at column %d", c);
@@ -128,6 +124,18 @@ ab_status ab_fem_matrix_from_csc(ab_ctx *ctx, int n, const int *colptr, const in
                "CSC rows must be strictly increasing in each column (column %d, row %d)", c, rowind[p]);
     }
   }
+cleanup:
+  return st;
+}
+
+ab_status ab_fem_matrix_from_csc(ab_ctx *ctx, int n, const int *colptr, const int *rowind, const double *val,
+                                 ab_fem_matrix **A) {
+  ab_status st = AB_OK;
+  ab_fem_matrix *m = NULL;
+  size_t nz;
+  AB_CHECK(A != NULL && colptr != NULL && n >= 0, AB_E_USAGE, "ab_fem_matrix_from_csc: bad arguments");
+  *A = NULL;
+  AB_TRY(csc_check(ctx, n, colptr, rowind));
   nz = (size_t)colptr[n];
   AB_TRY(ab_fem_matrix_alloc_(ctx, n, nz, &m));
   memcpy(m->colptr, colptr, ((size_t)n + 1) * sizeof *colptr);
@@ -135,6 +143,37 @@ ab_status ab_fem_matrix_from_csc(ab_ctx *ctx, int n, const int *colptr, const in
     memcpy(m->rowind, rowind, nz * sizeof *rowind);
     memcpy(m->val, val, nz * sizeof *val);
   }
+  *A = m;
+  m = NULL;
+cleanup:
+  ab_fem_matrix_destroy(&m);
+  return st;
+}
+
+ab_status ab_fem_matrix_from_csc_take(ab_ctx *ctx, int n, const int *colptr, const int *rowind, double **val,
+                                      ab_fem_matrix **A) {
+  ab_status st = AB_OK;
+  ab_fem_matrix *m = NULL;
+  size_t nz;
+  double *v;
+  AB_CHECK(A != NULL && colptr != NULL && n >= 0 && val != NULL && *val != NULL, AB_E_USAGE,
+           "ab_fem_matrix_from_csc_take: bad arguments");
+  *A = NULL;
+  AB_TRY(csc_check(ctx, n, colptr, rowind));
+  nz = (size_t)colptr[n];
+  AB_CHECK(nz <= (size_t)2147483647, AB_E_USAGE, "matrix with %zu non-zeros exceeds the int index range", nz);
+  AB_ALLOC(m, 1);
+  m->n = n;
+  m->nnz = nz;
+  AB_ALLOC(m->colptr, (size_t)n + 1);
+  AB_ALLOC(m->rowind, nz);
+  memcpy(m->colptr, colptr, ((size_t)n + 1) * sizeof *colptr);
+  if (nz) memcpy(m->rowind, rowind, nz * sizeof *rowind);
+  /* the values are adopted, trimmed to nz (in place: no new memory is touched). A shrink that fails keeps the
+     larger block; it is not an error, so no context (nothing recorded, no fault injection) */
+  v = ab_realloc(NULL, *val, (nz ? nz : 1) * sizeof *v);
+  m->val = v ? v : *val;
+  *val = NULL;
   *A = m;
   m = NULL;
 cleanup:

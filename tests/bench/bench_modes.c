@@ -28,6 +28,12 @@ static double cpu(void) {
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+static long minflt(void) { /* minor page faults so far (first touch of fresh memory) */
+  struct rusage ru;
+  getrusage(RUSAGE_SELF, &ru);
+  return ru.ru_minflt;
+}
+
 static double peak_mb(void) {
   struct rusage ru;
   getrusage(RUSAGE_SELF, &ru);
@@ -66,8 +72,9 @@ int main(int argc, char **argv) {
   }
   printf("uniform cantilever, %s element (shear-rigid), 10 modes, ARPACK shift-invert + CHOLMOD\n",
          ab_beam_element_name(elem));
-  printf("%8s %7s %10s %10s %10s %10s %8s %10s %9s %11s %11s %8s\n", "elements", "dofs", "assemble_s", "factor_s",
-         "eigen_s", "total_s", "asm_cpu", "total_cpu", "peak_MB", "err_1F", "err_1F_scl", "growth");
+  printf("%8s %7s %10s %10s %10s %10s %8s %10s %9s %8s %8s %11s %11s %8s\n", "elements", "dofs", "assemble_s",
+         "factor_s", "eigen_s", "total_s", "asm_cpu", "total_cpu", "peak_MB", "flt_asm", "flt_sol", "err_1F", "err_1F_scl",
+         "growth");
   for (int c = 0; c < 3; c++) {
     int ne = sizes[c];
     bf_model f;
@@ -77,6 +84,7 @@ int main(int argc, char **argv) {
     ab_modal_sym *s = NULL;
     ab_modal_result *r = NULL, *r2 = NULL;
     double t0, t1, t2, tf, te, err, err2 = NAN, mem, c0, c1, c2;
+    long f0, f1, f2;
     if (once) {
       if (c > 0) break;
       ne = maxn;
@@ -88,11 +96,13 @@ int main(int argc, char **argv) {
     o.roundoff_warn = 0;
     ab_modal_opts_default(&mo);
     mo.n_modes = 10;
+    f0 = minflt();
     c0 = cpu();
     t0 = now();
     if (ab_beam_create(ctx, &f.m, &o, &b) != AB_OK) break;
     t1 = now();
     c1 = cpu();
+    f1 = minflt();
     if (ab_modal_sym_create(ctx, ab_beam_M(b), ab_beam_Ke(b), ab_beam_Komega(b), &mo, &s) != AB_OK ||
         ab_modal_result_create(ctx, ab_beam_n_dof(b), 10, &r) != AB_OK ||
         ab_modal_sym_solve(ctx, s, 1.0, 0.0, r) != AB_OK) {
@@ -101,6 +111,7 @@ int main(int argc, char **argv) {
     }
     t2 = now();
     c2 = cpu();
+    f2 = minflt();
     tf = r->stats.seconds_factor;
     te = r->stats.seconds_eigen;
     err = fabs(r->omega[0] - exact) / exact;
@@ -128,8 +139,8 @@ int main(int argc, char **argv) {
       ab_fem_matrix_destroy(&W2);
       free(d);
     }
-    printf("%8d %7d %10.4f %10.4f %10.4f %10.4f %8.4f %10.4f %9.1f %11.3e %11.3e", ne, ab_beam_n_dof(b), t1 - t0, tf,
-           te, t2 - t0, c1 - c0, c2 - c0, mem, err, err2);
+    printf("%8d %7d %10.4f %10.4f %10.4f %10.4f %8.4f %10.4f %9.1f %8ld %8ld %11.3e %11.3e", ne, ab_beam_n_dof(b), t1 - t0,
+           tf, te, t2 - t0, c1 - c0, c2 - c0, mem, f1 - f0, f2 - f1, err, err2);
     if (n_prev) printf(" %8.2f", log((c2 - c0) / t_prev) / log((double)ne / n_prev));
     printf("\n");
     t_prev = c2 - c0;
@@ -141,7 +152,8 @@ int main(int argc, char **argv) {
   printf(
       "wall seconds (factor/eigen: modal's statistics), total_cpu = process CPU seconds of assembly + solve;\n"
       "growth = log(total_cpu ratio) / log(size ratio) (target <= 1.2); err = |omega_1 - exact| / exact;\n"
-      "err_1F_scl: same with the rotational DOFs scaled by the element length. Run with OPENBLAS_NUM_THREADS=1.\n");
+      "err_1F_scl: same with the rotational DOFs scaled by the element length; flt_asm, flt_sol: minor page faults\n"
+      "(first touch of fresh memory, 4 KiB each) in assembly and in create + solve. Run with OPENBLAS_NUM_THREADS=1.\n");
   ab_ctx_destroy(&ctx);
   return 0;
 }

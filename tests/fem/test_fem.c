@@ -224,6 +224,28 @@ static void test_triplet_matrix(ab_ctx *ctx) {
     AB_TEST_CHECK(st == AB_E_USAGE && last_error_has(ctx, "row index 5 in column 1 outside 0..1"),
                   "CSC row out of range");
   }
+  /* from_csc_take: the values are adopted (a longer block is trimmed); on failure the caller keeps them */
+  {
+    int bcp[3] = {0, 2, 3}, bri[3] = {1, 0, 1};
+    double *bv = ab_calloc(ctx, 8, sizeof *bv);
+    bv[0] = 1, bv[1] = 2, bv[2] = 3;
+    st = ab_fem_matrix_from_csc_take(ctx, 2, bcp, bri, &bv, &B);
+    AB_TEST_CHECK(st == AB_E_USAGE && bv != NULL && B == NULL &&
+                      last_error_has(ctx, "strictly increasing in each column (column 0, row 0)"),
+                  "from_csc_take: unsorted CSC rejected, the caller keeps the values");
+    bri[0] = 0, bri[1] = 1;
+    ab_ctx_set_alloc_fail(ctx, 1, 0);
+    st = ab_fem_matrix_from_csc_take(ctx, 2, bcp, bri, &bv, &B);
+    ab_ctx_set_alloc_fail(ctx, 0, 0);
+    AB_TEST_CHECK(st == AB_E_NOMEM && bv != NULL && B == NULL && last_error_has(ctx, "out of memory"),
+                  "from_csc_take: allocation failure, the caller keeps the values");
+    st = ab_fem_matrix_from_csc_take(ctx, 2, bcp, bri, &bv, &B);
+    AB_TEST_CHECK(st == AB_OK && bv == NULL && ab_fem_matrix_nnz(B) == 3 && ab_fem_matrix_get(B, 1, 0) == 2.0 &&
+                      ab_fem_matrix_get(B, 1, 1) == 3.0 && ab_fem_matrix_get(B, 0, 0) == 1.0,
+                  "from_csc_take adopts the values");
+    ab_fem_matrix_destroy(&B);
+    ab_free(bv);
+  }
   /* block scatter with eliminated DOFs */
   {
     int idx[3] = {2, -1, 0};
@@ -611,6 +633,7 @@ static void test_argument_errors(ab_ctx *ctx) {
   EXPECT(ab_fem_matrix_from_csc(ctx, 2, NULL, ri, v, &B), "ab_fem_matrix_from_csc: bad arguments");
   EXPECT(ab_fem_matrix_from_csc(ctx, 2, cp_bad0, ri, v, &B), "CSC column pointer must start at 0, got 1");
   EXPECT(ab_fem_matrix_from_csc(ctx, 2, cp_dec, ri, v, &B), "CSC column pointer decreases at column 1");
+  EXPECT(ab_fem_matrix_from_csc_take(ctx, 2, cp_dec, ri, NULL, &B), "ab_fem_matrix_from_csc_take: bad arguments");
   EXPECT(ab_fem_matrix_copy(ctx, NULL, &B), "ab_fem_matrix_copy: bad arguments");
   EXPECT(ab_fem_matrix_copy_nonzero(ctx, NULL, &B), "ab_fem_matrix_copy_nonzero: bad arguments");
   EXPECT(ab_fem_matrix_write_mm(ctx, NULL, "x.mtx", NULL), "ab_fem_matrix_write_mm: bad arguments");
