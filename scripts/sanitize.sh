@@ -26,7 +26,7 @@ fi
 if [ "$what" = all ] || [ "$what" = valgrind ]; then
   command -v valgrind >/dev/null || { echo "sanitize.sh: valgrind not installed (apt-get install valgrind)" >&2; exit 1; }
   cmake -S . -B build-valgrind -DCMAKE_BUILD_TYPE=RelWithDebInfo -DAB_WERROR=ON -DAB_SANITIZE= >/dev/null
-  cmake --build build-valgrind -j"$jobs" --target test_core test_input test_fem test_alloc_fail test_invalid_readers aeroblade
+  cmake --build build-valgrind -j"$jobs" --target test_core test_input test_fem test_alloc_fail test_invalid_readers aeroblade flightmodel_demo
   vg="valgrind --tool=memcheck --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite,indirect --show-leak-kinds=definite,indirect --track-origins=yes --quiet"
   fail=0
   npass=0
@@ -52,6 +52,9 @@ if [ "$what" = all ] || [ "$what" = valgrind ]; then
   run cli_check examples 0 "$b/aeroblade" check ghm.yaml
   run cli_convert examples 0 "$b/aeroblade" convert ../tests/reference/bmodes/Test01_nonunif_blade.bmi -o "$b"
   run cli_bad_input examples 1 "$b/aeroblade" modes ../tests/input/invalid/10_radius_negative.yaml
+  run cli_export examples 0 "$b/aeroblade" export ghm.yaml --format mat -o "$b/vg_ghm.mat"
+  run demo_mat examples 0 "$b/flightmodel_demo" "$b/vg_ghm.mat" "$b/vg_demo.csv"
+  run demo_corrupt_mat examples 1 "$b/flightmodel_demo" ../tests/reliability/crashers/export_mat_readinfo_calloc_a.mat "$b/vg_bad.csv"
   echo "valgrind memcheck: $npass passed, $fail failed"
   [ $fail -eq 0 ] || exit 1
 fi
