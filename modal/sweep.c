@@ -144,13 +144,19 @@ cleanup:
   return st;
 }
 
-/* y = M_kk x: the block of M whose row and column DOFs are both of kind k */
-static void mult_kind(const rbasis *b, int k, const double *x, double *y) {
-  int n = b->n;
-  for (int i = 0; i < n; i++) b->tmp2[i] = (int)b->kind[i] == k ? x[i] : 0.0;
-  ab_fem_matrix_mult(b->M, 1.0, b->tmp2, 0.0, y);
-  for (int i = 0; i < n; i++)
-    if ((int)b->kind[i] != k) y[i] = 0.0;
+/* Products with M, Ke, Komega use ab_fem_matrix_mult_transpose: the matrices are symmetric (checked by
+ * ab_modal_sym_create), and fem/ documents the column-gather transpose product as the faster way to form A x. */
+
+/* y = M_bd x, M_bd = sum_k M_kk: the entries of M whose row and column DOFs are of the same kind. Row i of y of kind k
+ * is then (M_kk x)_i, so one pass over M's CSC view gives all four kind products (ab_modal_classify's split). */
+static void mult_kinds(const rbasis *b, const double *x, double *y) {
+  const int *cp, *ri;
+  const double *val;
+  ab_fem_matrix_csc(b->M, &cp, &ri, &val);
+  memset(y, 0, (size_t)b->n * sizeof *y);
+  for (int j = 0; j < b->n; j++)
+    for (int q = cp[j]; q < cp[j + 1]; q++)
+      if (b->kind[ri[q]] == b->kind[j]) y[ri[q]] += val[q] * x[j];
 }
 
 /* Orthogonalise the k new columns j0 .. j0+k-1 of Q (the raw columns of Z) into Z = Q R: two block classical
@@ -189,6 +195,13 @@ static void qr_block(rbasis *b, int j0, int k) {
   }
 }
 
+/* S(0:c, c) = S(c, 0:c) = U(:, 0:c)^T x (S symmetric, leading dimension pmax) */
+static void proj_col(rbasis *b, const double *U, const double *x, int c, double *S) {
+  double *col = S + (size_t)c * b->pmax;
+  cblas_dgemv(CblasColMajor, CblasTrans, b->n, c + 1, 1.0, U, b->n, x, 1, 0.0, col, 1);
+  for (int q = 0; q < c; q++) S[c + (size_t)q * b->pmax] = col[q];
+}
+
 /* Add vectors (columns of X, n x k) to the basis: M-orthonormalise against it (two Gram-Schmidt passes),
  * drop those already in the span to rounding, extend the projections by one row and column each. */
 static void rbasis_add(rbasis *b, const double *X, int k) {
@@ -199,7 +212,7 @@ static void rbasis_add(rbasis *b, const double *X, int k) {
     double *v = b->V + (size_t)c * n, *mv = b->MV + (size_t)c * n, *kev = b->KeV + (size_t)c * n,
            *kwv = b->KwV + (size_t)c * n, nrm0, nrm;
     memcpy(v, X + (size_t)j * n, (size_t)n * sizeof *v);
-    ab_fem_matrix_mult(b->M, 1.0, v, 0.0, mv);
+    ab_fem_matrix_mult_transpose(b->M, 1.0, v, 0.0, mv);
     nrm0 = 0;
     for (int i = 0; i < n; i++) nrm0 += v[i] * mv[i];
     nrm0 = sqrt(fabs(nrm0));
@@ -209,7 +222,7 @@ static void rbasis_add(rbasis *b, const double *X, int k) {
         cblas_dgemv(CblasColMajor, CblasTrans, n, c, 1.0, b->V, n, mv, 1, 0.0, b->w, 1);
         cblas_dgemv(CblasColMajor, CblasNoTrans, n, c, -1.0, b->V, n, b->w, 1, 1.0, v, 1);
       }
-      ab_fem_matrix_mult(b->M, 1.0, v, 0.0, mv);
+      ab_fem_matrix_mult_transpose(b->M, 1.0, v, 0.0, mv);
     }
     nrm = 0;
     for (int i = 0; i < n; i++) nrm += v[i] * mv[i];
@@ -219,30 +232,25 @@ static void rbasis_add(rbasis *b, const double *X, int k) {
       v[i] /= nrm;
       mv[i] /= nrm;
     }
-    ab_fem_matrix_mult(b->Ke, 1.0, v, 0.0, kev);
+    ab_fem_matrix_mult_transpose(b->Ke, 1.0, v, 0.0, kev);
     if (b->Kw)
-      ab_fem_matrix_mult(b->Kw, 1.0, v, 0.0, kwv);
+      ab_fem_matrix_mult_transpose(b->Kw, 1.0, v, 0.0, kwv);
     else
       memset(kwv, 0, (size_t)n * sizeof(double));
     b->p++;
-    for (int q = 0; q <= c; q++) {
-      const double *u = b->V + (size_t)q * n, *keu = b->KeV + (size_t)q * n, *kwu = b->KwV + (size_t)q * n,
-                   *mu = b->MV + (size_t)q * n;
-      double de = cblas_ddot(n, u, 1, kev, 1), dw = cblas_ddot(n, u, 1, kwv, 1);
-      b->Ker[q + (size_t)c * P] = b->Ker[c + (size_t)q * P] = de;
-      b->Kwr[q + (size_t)c * P] = b->Kwr[c + (size_t)q * P] = dw;
-      b->Gee[q + (size_t)c * P] = b->Gee[c + (size_t)q * P] = cblas_ddot(n, keu, 1, kev, 1);
-      b->Gww[q + (size_t)c * P] = b->Gww[c + (size_t)q * P] = cblas_ddot(n, kwu, 1, kwv, 1);
-      b->Gmm[q + (size_t)c * P] = b->Gmm[c + (size_t)q * P] = cblas_ddot(n, mu, 1, mv, 1);
-      b->Gew[q + (size_t)c * P] = cblas_ddot(n, keu, 1, kwv, 1);
-      b->Gew[c + (size_t)q * P] = cblas_ddot(n, kev, 1, kwu, 1);
-    }
+    /* new row and column c of the projections and Gram matrices: one matrix-vector product each */
+    proj_col(b, b->V, kev, c, b->Ker);
+    proj_col(b, b->V, kwv, c, b->Kwr);
+    proj_col(b, b->KeV, kev, c, b->Gee);
+    proj_col(b, b->KwV, kwv, c, b->Gww);
+    proj_col(b, b->MV, mv, c, b->Gmm);
+    cblas_dgemv(CblasColMajor, CblasTrans, n, c + 1, 1.0, b->KeV, n, kwv, 1, 0.0, b->Gew + (size_t)c * P, 1);
+    cblas_dgemv(CblasColMajor, CblasTrans, n, c + 1, 1.0, b->KwV, n, kev, 1, 0.0, b->tmp, 1);
+    for (int q = 0; q <= c; q++) b->Gew[c + (size_t)q * P] = b->tmp[q];
+    mult_kinds(b, v, b->tmp);
     for (int kk = 0; kk < AB_BEAM_NKIND; kk++) {
-      mult_kind(b, kk, v, b->tmp);
-      for (int q = 0; q <= c; q++) {
-        double d = cblas_ddot(n, b->V + (size_t)q * n, 1, b->tmp, 1);
-        b->G[kk][q + (size_t)c * P] = b->G[kk][c + (size_t)q * P] = d;
-      }
+      for (int i = 0; i < n; i++) b->tmp2[i] = (int)b->kind[i] == kk ? b->tmp[i] : 0.0;
+      proj_col(b, b->V, b->tmp2, c, b->G[kk]);
     }
     memcpy(b->Q + (size_t)3 * c * n, kev, (size_t)n * sizeof(double));
     memcpy(b->Q + (size_t)(3 * c + 1) * n, kwv, (size_t)n * sizeof(double));
@@ -264,8 +272,8 @@ static ab_status rbasis_enrich(ab_ctx *ctx, rbasis *b, ab_modal_sym *s, const do
   if (k > b->nsolve) k = b->nsolve;
   for (int j = 0; j < k; j++) {
     const double *x = X + (size_t)j * n;
-    ab_fem_matrix_mult(b->Ke, dH, x, 0.0, b->tmp);
-    if (b->Kw) ab_fem_matrix_mult(b->Kw, dW, x, 1.0, b->tmp);
+    ab_fem_matrix_mult_transpose(b->Ke, dH, x, 0.0, b->tmp);
+    if (b->Kw) ab_fem_matrix_mult_transpose(b->Kw, dW, x, 1.0, b->tmp);
     AB_TRY(ab_fem_chol_solve(ctx, s->chol, b->tmp, b->D + (size_t)j * n));
   }
   rbasis_add(b, b->D, k);
@@ -517,7 +525,7 @@ ab_status ab_modal_sweep_run(ab_ctx *ctx, ab_modal_sym *sym, const ab_fem_matrix
           cblas_dgemm(CblasColMajor, CblasTrans, CblasNoTrans, rb.p, nb, n, 1.0, rb.MV, n, prev, n, 0.0, prevc, rb.pmax);
         cblas_dgemm(CblasColMajor, CblasTrans, CblasNoTrans, nb, nj, rb.p, 1.0, prevc, rb.pmax, rb.Y, rb.p, 0.0, dots, nb);
       } else {
-        for (int j = 0; j < nj; j++) ab_fem_matrix_mult(M, 1.0, res->shape + (size_t)j * n, 0.0, MX + (size_t)j * n);
+        for (int j = 0; j < nj; j++) ab_fem_matrix_mult_transpose(M, 1.0, res->shape + (size_t)j * n, 0.0, MX + (size_t)j * n);
         cblas_dgemm(CblasColMajor, CblasTrans, CblasNoTrans, nb, nj, n, 1.0, prev, n, MX, n, 0.0, dots, nb);
       }
       for (int q = 0; q < nb * nj; q++) macm[q] = dots[q] * dots[q];
