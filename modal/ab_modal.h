@@ -125,11 +125,12 @@ typedef struct ab_modal_sweep_opts {
   double southwell_fraction; /* Southwell fit over the points with Omega <= fraction * max Omega (default 0.35) */
   int max_per_rev;    /* per-rev lines 1..max_per_rev checked for crossings (default 8) */
   /* reduced-basis fast path: full (ARPACK) solves at the first and last points; at the others a Rayleigh-Ritz
-   * projection of K(H, Omega) on the span of the modes solved so far (projections precomputed, so a point costs
-   * one small dense eigenproblem), accepted when every Ritz pair's full-space residual
+   * projection of K(H, Omega) on the span of the modes solved so far and of the first point's modes' change along
+   * the sweep, (K - sigma M)^{-1} (dH Ke + d(Omega^2) Komega) x (projections precomputed, so a point costs one
+   * small dense eigenproblem and no work of the full size), accepted when every Ritz pair's full-space residual
    * ||K x - omega^2 M x|| / (||K x|| + omega^2 ||M x||) <= residual_tol, else a full solve there enriches the basis. */
   int fast;            /* 1 (default) or 0: a full solve at every point */
-  double residual_tol; /* default 1e-7 (eigenvalue error ~ residual^2: about 1e-13 relative) */
+  double residual_tol; /* default 1e-4 (eigenvalue error ~ residual^2 / relative gap: about 1e-8 or less) */
   int basis_max;       /* cap on the basis size (default 8 x modes solved) */
 } ab_modal_sweep_opts;
 
