@@ -3,6 +3,8 @@
  * excluded); per-point cost at most 1/20 of a fresh single-speed solve (assembly + analysis + factorisation + eigen).
  * Usage: bench_fan [MODEL.yaml] [POINTS] [REPS] [nofull]  (defaults: examples/bo105.yaml, 100, 5; "nofull" skips the
  * comparison sweep with a full solve at every point, for profiling: valgrind --tool=callgrind bench_fan MODEL 20 1 nofull).
+ * "One core" as the issue asks: OPENBLAS_NUM_THREADS=1 build/tests/bench_fan/bench_fan (with OpenBLAS's default
+ * threads the small LAPACK calls of each point pay thread hand-offs, and helper-thread time is not in thread CPU).
  * Prints its figures. */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
