@@ -92,7 +92,7 @@ int main(int argc, char **argv) {
     ab_modal_result *r = NULL, *r2 = NULL;
     double t0, t1, t2, tf, te, err, err2 = NAN, mem, c0, c1, c2;
     long f0, f1, f2;
-    double u0, s0, u1, s1, u2, s2;
+    double u0, k0, u1, k1, u2, k2; /* user, kernel */
     if (once) {
       if (c > 0) break;
       ne = maxn;
@@ -105,14 +105,14 @@ int main(int argc, char **argv) {
     ab_modal_opts_default(&mo);
     mo.n_modes = 10;
     f0 = minflt();
-    user_sys(&u0, &s0);
+    user_sys(&u0, &k0);
     c0 = cpu();
     t0 = now();
     if (ab_beam_create(ctx, &f.m, &o, &b) != AB_OK) break;
     t1 = now();
     c1 = cpu();
     f1 = minflt();
-    user_sys(&u1, &s1);
+    user_sys(&u1, &k1);
     if (ab_modal_sym_create(ctx, ab_beam_M(b), ab_beam_Ke(b), ab_beam_Komega(b), &mo, &s) != AB_OK ||
         ab_modal_result_create(ctx, ab_beam_n_dof(b), 10, &r) != AB_OK ||
         ab_modal_sym_solve(ctx, s, 1.0, 0.0, r) != AB_OK) {
@@ -122,7 +122,7 @@ int main(int argc, char **argv) {
     t2 = now();
     c2 = cpu();
     f2 = minflt();
-    user_sys(&u2, &s2);
+    user_sys(&u2, &k2);
     tf = r->stats.seconds_factor;
     te = r->stats.seconds_eigen;
     err = fabs(r->omega[0] - exact) / exact;
@@ -153,7 +153,7 @@ int main(int argc, char **argv) {
     printf("%8d %7d %10.4f %10.4f %10.4f %10.4f %8.4f %10.4f %9.1f %8ld %8ld %11.3e %11.3e", ne, ab_beam_n_dof(b), t1 - t0,
            tf, te, t2 - t0, c1 - c0, c2 - c0, mem, f1 - f0, f2 - f1, err, err2);
     if (n_prev) printf(" %8.2f", log((c2 - c0) / t_prev) / log((double)ne / n_prev));
-    printf("\n%8s user/sys CPU s: assembly %.3f / %.3f, solve %.3f / %.3f\n", "", u1 - u0, s1 - s0, u2 - u1, s2 - s1);
+    printf("\n%8s user/sys CPU s: assembly %.3f / %.3f, solve %.3f / %.3f\n", "", u1 - u0, k1 - k0, u2 - u1, k2 - k1);
     t_prev = c2 - c0;
     n_prev = ne;
     ab_modal_sym_destroy(&s);
