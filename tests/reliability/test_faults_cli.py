@@ -10,7 +10,7 @@ limit and checks the file appears, so the case can fail.
 Known open bugs (reported to their owners, docs/reliability.md "Open findings") are listed in KNOWN: such a case prints
 XFAIL and does not fail the test; when it starts to pass it prints XPASS and fails, so that the entry is removed.
 Prints "N passed, N failed"."""
-import argparse, glob, os, resource, shutil, signal, subprocess, sys, tempfile
+import argparse, glob, os, re, resource, shutil, signal, subprocess, sys, tempfile
 
 ap = argparse.ArgumentParser()
 ap.add_argument("--cli"); ap.add_argument("--examples"); ap.add_argument("--reference"); ap.add_argument("--work")
@@ -109,7 +109,9 @@ fault("zero-stiffness span, simulate", ["simulate", zs, "--revs", "1"], ["singul
 rest = run(["modes", zs, "--rpm", "0", "--modes", "4"])[2]
 for extra in (["--rpm", "300"], ["--rpm", "300", "--coriolis"], ["--rpm", "0", "--coriolis"]):
     err = run(["modes", zs, "--modes", "4"] + extra)[2]
-    check(err == rest and "the stiffness is singular: mode 1 (1A) has zero frequency although the root is clamped" in err,
+    # which of the span's zero modes (axial, lag, flap, torsion: all a mechanism) comes first is rounding: any label
+    check(err == rest and re.search(r"the stiffness is singular: mode 1 \(1[ALFT]\) has zero frequency although the root "
+                                    r"is clamped", err) is not None,
           "zero-stiffness span %s: the message of the solve at rest (got: %s)" % (" ".join(extra), err.strip()[:300]))
 zs300 = model("zero_span_flt.yaml", BLADE % ("zero-stiffness span", sections(
     [good, [2.0] + good[1:], span(2.01, 1e-300), span(3.0, 1e-300), [3.01] + good[1:], [5.0] + good[1:]])))
