@@ -192,18 +192,22 @@ static void add_atxa(int nd, double *out, const double *A, const double *X) {
 }
 
 /* Direct compressed-column assembly on the chain pattern (faster than triplets for 10^4 elements): the
- * pattern is the union of the element blocks; element (a, b) entries are summed in place at pos[e][a * nd + b];
- * at the end the pattern is compacted to the union of the four matrices' non-zeros. */
+ * pattern is the union of the element blocks; element (a, b) entries are summed at pos[e][a * nd + b]; each
+ * column is compacted to the union of the four matrices' non-zeros as soon as its last element is in
+ * (chain_window). */
 typedef struct chain_pattern {
   int n;
   int *colptr, *rowind;
-  int *pos; /* n_el x nd x nd, -1 for eliminated DOFs */
+  int *pos;    /* n_el x nd x nd, -1 for eliminated DOFs */
+  int *last;   /* n: the last element holding each column */
+  size_t span; /* most positions live at once (from the first column not complete to the highest written) */
 } chain_pattern;
 
 static void chain_pattern_clear(chain_pattern *cp) {
   ab_free(cp->colptr);
   ab_free(cp->rowind);
   ab_free(cp->pos);
+  ab_free(cp->last);
   memset(cp, 0, sizeof *cp);
 }
 
@@ -215,7 +219,8 @@ static ab_status chain_pattern_build(ab_ctx *ctx, const ab_beam *b, chain_patter
   cp->n = n;
   AB_ALLOC(idx, (size_t)ne * nd);
   AB_ALLOC(first, n);
-  AB_ALLOC(last, n);
+  AB_ALLOC(cp->last, n);
+  last = cp->last;
   AB_ALLOC(mark, n);
   AB_ALLOC(at, n);
   for (int j = 0; j < n; j++) first[j] = mark[j] = -1;
@@ -270,10 +275,17 @@ static ab_status chain_pattern_build(ab_ctx *ctx, const ab_beam *b, chain_patter
         }
       }
   }
+  /* the live window while the elements go in order: the columns before `done` are complete */
+  cp->span = 1;
+  for (int e = 0, done = 0; e < ne; e++) {
+    int hi = -1;
+    for (int k = 0; k < nd * nd; k++) hi = cp->pos[(size_t)e * nd * nd + k] > hi ? cp->pos[(size_t)e * nd * nd + k] : hi;
+    if (hi >= 0 && (size_t)(hi + 1 - cp->colptr[done]) > cp->span) cp->span = (size_t)(hi + 1 - cp->colptr[done]);
+    while (done < n && last[done] <= e) done++;
+  }
 cleanup:
   ab_free(idx);
   ab_free(first);
-  ab_free(last);
   ab_free(mark);
   ab_free(at);
   if (st != AB_OK) chain_pattern_clear(cp);
@@ -287,26 +299,179 @@ static int chain_find(const chain_pattern *cp, int r, int c) {
   return -1;
 }
 
-/* val[pos] += A (row-major nd x nd) for element e */
-static void chain_add(const chain_pattern *cp, int nd, int e, const double *A, double *val) {
+/* The values while the elements go in (in order along the chain): a ring of chain positions (size a power of
+ * two above the pattern's span, index p & mask) for M, Ke, Komega, G. Column j is compacted once its last
+ * element is in: entries that are zero in all four matrices are dropped (the diagonal is kept), rows and
+ * colptr are compacted in place in the chain pattern, values go to `out` and the ring slots are cleared. Only
+ * the ring and the compacted values are ever touched, not the 18-per-column chain. When the span is most of
+ * the pattern (flt's inner DOFs are numbered after all nodes) the ring is the chain itself and `out` = ring
+ * (in place, as q <= p). */
+typedef struct chain_window {
+  int inplace;
+  size_t mask;
+  double *v[4];   /* ring (or the whole chain when inplace) */
+  double *out[4]; /* compacted values (= v when inplace) */
+  int next, p0;   /* first column not compacted, its first chain position */
+  size_t q;       /* compacted entries so far */
+} chain_window;
+
+static void chain_window_clear(chain_window *w) {
+  for (int m = 0; m < 4; m++) {
+    if (w->out[m] != w->v[m]) ab_free(w->out[m]);
+    ab_free(w->v[m]);
+  }
+  memset(w, 0, sizeof *w);
+}
+
+static ab_status chain_window_init(ab_ctx *ctx, const chain_pattern *cp, chain_window *w) {
+  ab_status st = AB_OK;
+  size_t nnz = (size_t)cp->colptr[cp->n], R = 1;
+  memset(w, 0, sizeof *w);
+  while (R < cp->span) R *= 2;
+  w->inplace = 2 * R >= nnz;
+  w->mask = R - 1;
+  for (int m = 0; m < 4; m++) {
+    AB_ALLOC(w->v[m], w->inplace ? nnz : R);
+    if (w->inplace)
+      w->out[m] = w->v[m];
+    else {
+      w->out[m] = ab_malloc(ctx, (nnz ? nnz : 1) * sizeof *w->out[m]); /* written (touched) only as compacted */
+      if (!w->out[m]) {
+        st = AB_E_NOMEM;
+        goto cleanup;
+      }
+    }
+  }
+cleanup:
+  if (st != AB_OK) chain_window_clear(w);
+  return st;
+}
+
+/* the slot of chain position p */
+static size_t chain_slot(const chain_window *w, int p) { return w->inplace ? (size_t)p : ((size_t)p & w->mask); }
+
+/* matrix m += A (row-major nd x nd) for element e */
+static void chain_add(const chain_pattern *cp, chain_window *w, int nd, int e, const double *A, int m) {
   const int *pos = cp->pos + (size_t)e * nd * nd;
   for (int k = 0; k < nd * nd; k++)
-    if (pos[k] >= 0) val[pos[k]] += A[k];
+    if (pos[k] >= 0) w->v[m][chain_slot(w, pos[k])] += A[k];
 }
 
 /* the four element matrices in one pass over the positions */
-static void chain_add4(const chain_pattern *cp, int nd, int e, const ab_beam_elem_out *eo, double *vM, double *vK,
-                       double *vW, double *vG) {
+static void chain_add4(const chain_pattern *cp, chain_window *w, int nd, int e, const ab_beam_elem_out *eo) {
   const int *pos = cp->pos + (size_t)e * nd * nd;
   for (int a = 0; a < nd; a++)
     for (int c = 0; c < nd; c++) {
-      int k = a * nd + c, p = pos[k];
-      if (p < 0) continue;
-      vM[p] += eo->M[k];
-      vK[p] += eo->Ke[k];
-      vW[p] += eo->Kw[k];
-      vG[p] += eo->G[k];
+      int k = a * nd + c;
+      size_t s;
+      if (pos[k] < 0) continue;
+      s = chain_slot(w, pos[k]);
+      w->v[0][s] += eo->M[k];
+      w->v[1][s] += eo->Ke[k];
+      w->v[2][s] += eo->Kw[k];
+      w->v[3][s] += eo->G[k];
     }
+}
+
+/* compact every column whose last element is at most e (structural zeros of all four matrices leave the
+   pattern: an untwisted, offset-free section has no coupling; the pattern depends on the model only) */
+static void chain_flush(chain_pattern *cp, chain_window *w, int e) {
+  while (w->next < cp->n && cp->last[w->next] <= e) {
+    int j = w->next, p1 = cp->colptr[j + 1];
+    for (int p = w->p0; p < p1; p++) {
+      size_t s = chain_slot(w, p);
+      if (w->v[0][s] != 0 || w->v[1][s] != 0 || w->v[2][s] != 0 || w->v[3][s] != 0 || cp->rowind[p] == j) {
+        cp->rowind[w->q] = cp->rowind[p];
+        for (int m = 0; m < 4; m++) w->out[m][w->q] = w->v[m][s];
+        w->q++;
+      }
+      if (!w->inplace)
+        for (int m = 0; m < 4; m++) w->v[m][s] = 0.0;
+    }
+    w->p0 = p1;
+    cp->colptr[j + 1] = (int)w->q;
+    w->next++;
+  }
+}
+
+/* Point mass p (inside or at the ends of element e = find_element): mass, rotary inertia, c.g. offset and their
+ * Coriolis and centrifugal terms through the element's shape functions; a mass strictly inside the element adds
+ * its tension step through the element's slopes. A (6 nd), slope (2 nd), blk (3 nd nd): workspace. */
+static ab_status point_mass_add(ab_ctx *ctx, const ab_beam *b, int p, double *A, double *slope, double *blk,
+                                const chain_pattern *cp, chain_window *w) {
+  ab_status st = AB_OK;
+  const ab_input_model *model = b->model;
+  int nd = b->ndof_el;
+  const ab_input_point_mass *pm = &model->point_masses[p];
+  double fm = model->structure.f_mass, mp = fm * pm->mass, S[3], Q[9], J[9], Ms[36], Gs[36], Ks[36], trJ;
+  double c[3], n[3], rho[3], ci, si, xi, L;
+  ab_beam_sec sp;
+  int e = find_element(b, pm->r);
+  L = b->el[e].r1 - b->el[e].r0;
+  xi = (pm->r - b->el[e].r0) / L;
+  xi = xi < 0 ? 0 : xi > 1 ? 1 : xi;
+  AB_TRY(section_interp(ctx, b, pm->r, &sp));
+  ci = cos(sp.theta_I);
+  si = sin(sp.theta_I);
+  c[0] = 0, c[1] = ci, c[2] = si;
+  n[0] = 0, n[1] = -si, n[2] = ci;
+  /* J about the point mass's centre: torsion about x, flap about the chord, lag about the normal */
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++)
+      J[i * 3 + j] = fm * (pm->I_torsion * (i == 0) * (j == 0) + pm->I_flap * c[i] * c[j] + pm->I_lag * n[i] * n[j]);
+  trJ = J[0] + J[4] + J[8];
+  for (int i = 0; i < 3; i++) {
+    rho[i] = pm->cg_offset * c[i] - sp.e_sc * cos(sp.theta) * (i == 1) - sp.e_sc * sin(sp.theta) * (i == 2);
+    S[i] = mp * rho[i];
+  }
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++) Q[i * 3 + j] = 0.5 * trJ * (i == j) - J[i * 3 + j] + mp * rho[i] * rho[j];
+  ab_beam_rigid_inertia(mp, S, Q, pm->r, model->rotor.precone, Ms, Gs, Ks);
+  point_rows(b, e, xi, A, slope);
+  memset(blk, 0, sizeof(double) * (size_t)(3 * nd * nd));
+  add_atxa(nd, blk, A, Ms);
+  add_atxa(nd, blk + nd * nd, A, Gs);
+  add_atxa(nd, blk + 2 * nd * nd, A, Ks);
+  if (xi > 0 && xi < 1) { /* tension step M r_p on [r0, r_p] inside this element */
+    static const double gx[3] = {-0.7745966692414833770, 0.0, 0.7745966692414833770};
+    static const double gw[3] = {0.5555555555555555556, 0.8888888888888888889, 0.5555555555555555556};
+    double Tp = mp * pm->r, *Kp = blk + 2 * nd * nd;
+    for (int g = 0; g < 3; g++) { /* slopes are at most quadratic: 3 points are exact */
+      double xg = 0.5 * xi * (1 + gx[g]), wg = 0.5 * xi * L * gw[g];
+      point_rows(b, e, xg, A, slope);
+      for (int i = 0; i < nd; i++)
+        for (int j = 0; j < nd; j++)
+          Kp[i * nd + j] += wg * Tp * (slope[i] * slope[j] + slope[nd + i] * slope[nd + j]);
+    }
+  }
+  chain_add(cp, w, nd, e, blk, 0);
+  chain_add(cp, w, nd, e, blk + nd * nd, 3);
+  chain_add(cp, w, nd, e, blk + 2 * nd * nd, 2);
+cleanup:
+  return st;
+}
+
+/* Root springs (in Ke) at their diagonal positions, and the lag damper as the triplet list of C */
+static ab_status root_springs_add(ab_ctx *ctx, const ab_beam *b, const chain_pattern *cp, chain_window *w,
+                                  ab_fem_triplet **tC) {
+  ab_status st = AB_OK;
+  const ab_input_root *rt = &b->model->root;
+  int root = 0;
+  int dphi = ab_fem_dofmap_reduced(b->map, root + AB_BEAM_PHI);
+  int dvs = ab_fem_dofmap_reduced(b->map, root + AB_BEAM_VS);
+  int dws = ab_fem_dofmap_reduced(b->map, root + AB_BEAM_WS);
+  double *vK = w->v[1];
+  if (rt->has_pitch_spring && dphi >= 0) vK[chain_slot(w, chain_find(cp, dphi, dphi))] += rt->pitch_spring;
+  if (rt->type == AB_INPUT_ROOT_HINGED) {
+    if (dws >= 0 && rt->flap_spring > 0) vK[chain_slot(w, chain_find(cp, dws, dws))] += rt->flap_spring;
+    if (dvs >= 0 && rt->lag_spring > 0) vK[chain_slot(w, chain_find(cp, dvs, dvs))] += rt->lag_spring;
+    if (dvs >= 0 && rt->lag_damper > 0) {
+      AB_TRY(ab_fem_triplet_create(ctx, ab_fem_dofmap_n_free(b->map), 1, tC));
+      AB_TRY(ab_fem_triplet_add(ctx, *tC, dvs, dvs, b->model->structure.f_damping * rt->lag_damper));
+    }
+  }
+cleanup:
+  return st;
 }
 
 static ab_status check_model(ab_ctx *ctx, const ab_input_model *mo, const ab_beam_opts *o) {
@@ -363,13 +528,15 @@ ab_status ab_beam_create(ab_ctx *ctx, const ab_input_model *model, const ab_beam
   ab_beam_opts o;
   ab_beam_sec nsec_dummy;
   ab_fem_triplet *tC = NULL;
-  chain_pattern cp = {0, NULL, NULL, NULL};
-  double *vM = NULL, *vK = NULL, *vW = NULL, *vG = NULL;
+  chain_pattern cp;
+  chain_window win;
   ab_beam_elem_out *eo = NULL;
   double *tail = NULL, span_tol, *A = NULL, *slope = NULL, *blk = NULL;
   int nd, root = 0;
   const ab_input_root *rt;
 
+  memset(&cp, 0, sizeof cp);
+  memset(&win, 0, sizeof win);
   AB_CHECK(beam != NULL && model != NULL, AB_E_USAGE, "ab_beam_create: NULL argument");
   *beam = NULL;
   if (opts)
@@ -506,7 +673,6 @@ ab_status ab_beam_create(ab_ctx *ctx, const ab_input_model *model, const ab_beam
   }
   {
     int nf = ab_fem_dofmap_n_free(b->map);
-    size_t nnz;
     AB_CHECK(nf > 0, AB_E_INPUT, "the blade has no free degree of freedom");
     AB_ALLOC(b->kind, nf);
     for (int e = 0; e < b->n_el; e++)
@@ -515,125 +681,41 @@ ab_status ab_beam_create(ab_ctx *ctx, const ab_input_model *model, const ab_beam
         if (red >= 0) b->kind[red] = b->el_kind[k];
       }
     AB_TRY(chain_pattern_build(ctx, b, &cp));
-    nnz = (size_t)cp.colptr[nf];
-    AB_ALLOC(vM, nnz);
-    AB_ALLOC(vK, nnz);
-    AB_ALLOC(vW, nnz);
-    AB_ALLOC(vG, nnz);
+    AB_TRY(chain_window_init(ctx, &cp, &win));
   }
 
-  /* ---- elements */
-  for (int e = 0; e < b->n_el; e++) {
-    if (e > 0) AB_TRY(elem_eval(ctx, b->element, &b->el[e], eo));
-    assert(eo->ndof == nd);
-    chain_add4(&cp, nd, e, eo, vM, vK, vW, vG);
-  }
-
-  /* ---- point masses */
+  /* ---- elements in order along the chain, each with the point masses it holds (and, in the first, the
+          root springs); the columns they complete are compacted at once */
   if (model->n_point_masses > 0) {
     AB_ALLOC(A, 6 * nd);
     AB_ALLOC(slope, 2 * nd);
     AB_ALLOC(blk, 3 * nd * nd);
   }
-  for (int p = 0; p < model->n_point_masses; p++) {
-    const ab_input_point_mass *pm = &model->point_masses[p];
-    double fm = model->structure.f_mass, mp = fm * pm->mass, S[3], Q[9], J[9], Ms[36], Gs[36], Ks[36], trJ;
-    double c[3], n[3], rho[3], ci, si, xi, L;
-    ab_beam_sec sp;
-    int e = find_element(b, pm->r);
-    L = b->el[e].r1 - b->el[e].r0;
-    xi = (pm->r - b->el[e].r0) / L;
-    xi = xi < 0 ? 0 : xi > 1 ? 1 : xi;
-    AB_TRY(section_interp(ctx, b, pm->r, &sp));
-    ci = cos(sp.theta_I);
-    si = sin(sp.theta_I);
-    c[0] = 0, c[1] = ci, c[2] = si;
-    n[0] = 0, n[1] = -si, n[2] = ci;
-    /* J about the point mass's centre: torsion about x, flap about the chord, lag about the normal */
-    for (int i = 0; i < 3; i++)
-      for (int j = 0; j < 3; j++)
-        J[i * 3 + j] = fm * (pm->I_torsion * (i == 0) * (j == 0) + pm->I_flap * c[i] * c[j] + pm->I_lag * n[i] * n[j]);
-    trJ = J[0] + J[4] + J[8];
-    for (int i = 0; i < 3; i++) {
-      rho[i] = pm->cg_offset * c[i] - sp.e_sc * cos(sp.theta) * (i == 1) - sp.e_sc * sin(sp.theta) * (i == 2);
-      S[i] = mp * rho[i];
-    }
-    for (int i = 0; i < 3; i++)
-      for (int j = 0; j < 3; j++) Q[i * 3 + j] = 0.5 * trJ * (i == j) - J[i * 3 + j] + mp * rho[i] * rho[j];
-    ab_beam_rigid_inertia(mp, S, Q, pm->r, model->rotor.precone, Ms, Gs, Ks);
-    point_rows(b, e, xi, A, slope);
-    memset(blk, 0, sizeof(double) * (size_t)(3 * nd * nd));
-    add_atxa(nd, blk, A, Ms);
-    add_atxa(nd, blk + nd * nd, A, Gs);
-    add_atxa(nd, blk + 2 * nd * nd, A, Ks);
-    if (xi > 0 && xi < 1) { /* tension step M r_p on [r0, r_p] inside this element */
-      static const double gx[3] = {-0.7745966692414833770, 0.0, 0.7745966692414833770};
-      static const double gw[3] = {0.5555555555555555556, 0.8888888888888888889, 0.5555555555555555556};
-      double Tp = mp * pm->r, *Kp = blk + 2 * nd * nd;
-      for (int g = 0; g < 3; g++) { /* slopes are at most quadratic: 3 points are exact */
-        double xg = 0.5 * xi * (1 + gx[g]), wg = 0.5 * xi * L * gw[g];
-        point_rows(b, e, xg, A, slope);
-        for (int i = 0; i < nd; i++)
-          for (int j = 0; j < nd; j++)
-            Kp[i * nd + j] += wg * Tp * (slope[i] * slope[j] + slope[nd + i] * slope[nd + j]);
-      }
-    }
-    chain_add(&cp, nd, e, blk, vM);
-    chain_add(&cp, nd, e, blk + nd * nd, vG);
-    chain_add(&cp, nd, e, blk + 2 * nd * nd, vW);
+  for (int e = 0; e < b->n_el; e++) {
+    if (e > 0) AB_TRY(elem_eval(ctx, b->element, &b->el[e], eo));
+    assert(eo->ndof == nd);
+    chain_add4(&cp, &win, nd, e, eo);
+    for (int p = 0; p < model->n_point_masses; p++)
+      if (find_element(b, model->point_masses[p].r) == e) AB_TRY(point_mass_add(ctx, b, p, A, slope, blk, &cp, &win));
+    if (e == 0) AB_TRY(root_springs_add(ctx, b, &cp, &win, &tC));
+    chain_flush(&cp, &win, e);
   }
-
-  /* ---- root springs and damper */
+  assert(win.next == cp.n);
+  /* the matrices adopt the compacted value arrays, trimmed (no copy, no fresh memory) */
   {
-    int dphi = ab_fem_dofmap_reduced(b->map, root + AB_BEAM_PHI);
-    int dvs = ab_fem_dofmap_reduced(b->map, root + AB_BEAM_VS);
-    int dws = ab_fem_dofmap_reduced(b->map, root + AB_BEAM_WS);
-    if (rt->has_pitch_spring && dphi >= 0) vK[chain_find(&cp, dphi, dphi)] += rt->pitch_spring;
-    if (rt->type == AB_INPUT_ROOT_HINGED) {
-      if (dws >= 0 && rt->flap_spring > 0) vK[chain_find(&cp, dws, dws)] += rt->flap_spring;
-      if (dvs >= 0 && rt->lag_spring > 0) vK[chain_find(&cp, dvs, dvs)] += rt->lag_spring;
-      if (dvs >= 0 && rt->lag_damper > 0) {
-        AB_TRY(ab_fem_triplet_create(ctx, ab_fem_dofmap_n_free(b->map), 1, &tC));
-        AB_TRY(ab_fem_triplet_add(ctx, tC, dvs, dvs, model->structure.f_damping * rt->lag_damper));
-      }
+    ab_fem_matrix **mats[4] = {&b->M, &b->Ke, &b->Kw, &b->G};
+    for (int m = 0; m < 4; m++) {
+      AB_TRY(ab_fem_matrix_from_csc_take(ctx, cp.n, cp.colptr, cp.rowind, &win.out[m], mats[m]));
+      if (win.inplace) win.v[m] = NULL; /* adopted (the ring was the output) */
     }
   }
-
-  { /* structural zeros (no coupling in an untwisted, offset-free section) leave the pattern: one compacted
-       pattern, the union of the four matrices' non-zeros, shared by M, Ke, Komega and G. It depends on the
-       model only, never on H or Omega. Compacted in place: the element positions are not needed any more. */
-    size_t q = 0;
-    int *pc = cp.colptr, *pr = cp.rowind;
-    for (int j = 0, p0 = 0; j < cp.n; j++) {
-      int p1 = pc[j + 1];
-      for (int p = p0; p < p1; p++)
-        if (vM[p] != 0 || vK[p] != 0 || vW[p] != 0 || vG[p] != 0 || pr[p] == j) { /* keep the diagonal */
-          pr[q] = pr[p];
-          vM[q] = vM[p];
-          vK[q] = vK[p];
-          vW[q] = vW[p];
-          vG[q] = vG[p];
-          q++;
-        }
-      p0 = p1;
-      pc[j + 1] = (int)q;
-    }
-  }
-  /* the matrices adopt the value arrays, trimmed to the compacted pattern (no copy, no fresh memory) */
-  AB_TRY(ab_fem_matrix_from_csc_take(ctx, cp.n, cp.colptr, cp.rowind, &vM, &b->M));
-  AB_TRY(ab_fem_matrix_from_csc_take(ctx, cp.n, cp.colptr, cp.rowind, &vK, &b->Ke));
-  AB_TRY(ab_fem_matrix_from_csc_take(ctx, cp.n, cp.colptr, cp.rowind, &vW, &b->Kw));
-  AB_TRY(ab_fem_matrix_from_csc_take(ctx, cp.n, cp.colptr, cp.rowind, &vG, &b->G));
   if (tC) AB_TRY(ab_fem_matrix_from_triplet(ctx, tC, &b->C));
   *beam = b;
   b = NULL;
 cleanup:
   ab_fem_triplet_destroy(&tC);
   chain_pattern_clear(&cp);
-  ab_free(vM);
-  ab_free(vK);
-  ab_free(vW);
-  ab_free(vG);
+  chain_window_clear(&win);
   ab_free(tail);
   ab_free(eo);
   ab_free(A);
