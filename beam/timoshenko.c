@@ -65,6 +65,12 @@
  * (8 points: 7e-8; tests/beam/test_beam_gauss.c).
  * Convergence: eigenvalue error O(h^4) shear-rigid, O(h^2) shear-flexible (constant shear strain per
  * element), see tests/beam/test_beam_timoshenko.c.
+ *
+ * Implementation (speed, 10^4-element blades): each section is evaluated once per Gauss point; products with
+ * KB = K11 B^T use B's structure (times_kb), A^T X A runs over the non-zeros of the shape-function rows
+ * (sparse_rows: 2-4 per row for an uncoupled section) and keeps the dense products' summation order.
+ * tests/beam/test_beam_elemref.c compares the element with the previous dense implementation
+ * (tests/beam/timoshenko_ref.h) to 1e-13.
  */
 #include <math.h>
 #include <string.h>
