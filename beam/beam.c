@@ -279,7 +279,8 @@ static ab_status chain_pattern_build(ab_ctx *ctx, const ab_beam *b, chain_patter
   cp->span = 1;
   for (int e = 0, done = 0; e < ne; e++) {
     int hi = -1;
-    for (int k = 0; k < nd * nd; k++) hi = cp->pos[(size_t)e * nd * nd + k] > hi ? cp->pos[(size_t)e * nd * nd + k] : hi;
+    for (int k = 0; k < nd * nd; k++)
+      hi = cp->pos[(size_t)e * nd * nd + k] > hi ? cp->pos[(size_t)e * nd * nd + k] : hi;
     if (hi >= 0 && (size_t)(hi + 1 - cp->colptr[done]) > cp->span) cp->span = (size_t)(hi + 1 - cp->colptr[done]);
     while (done < n && last[done] <= e) done++;
   }
@@ -440,8 +441,7 @@ static ab_status point_mass_add(ab_ctx *ctx, const ab_beam *b, int p, double *A,
       double xg = 0.5 * xi * (1 + gx[g]), wg = 0.5 * xi * L * gw[g];
       point_rows(b, e, xg, A, slope);
       for (int i = 0; i < nd; i++)
-        for (int j = 0; j < nd; j++)
-          Kp[i * nd + j] += wg * Tp * (slope[i] * slope[j] + slope[nd + i] * slope[nd + j]);
+        for (int j = 0; j < nd; j++) Kp[i * nd + j] += wg * Tp * (slope[i] * slope[j] + slope[nd + i] * slope[nd + j]);
     }
   }
   chain_add(cp, w, nd, e, blk, 0);

@@ -188,9 +188,9 @@ static int spd_inverse6(double A[36]) {
 
 /* Strains per unit end load at the element's Gauss points (the only section evaluations of an element). */
 typedef struct elem_pts {
-  int nq;                           /* points (all sub-intervals) */
-  double L, *xi, *wq;               /* points on [0, 1], weights summing to 1 (the quadrature's) */
-  ab_beam_quad quad;                /* sub-intervals of the section table (beam_impl.h) */
+  int nq;             /* points (all sub-intervals) */
+  double L, *xi, *wq; /* points on [0, 1], weights summing to 1 (the quadrature's) */
+  ab_beam_quad quad;  /* sub-intervals of the section table (beam_impl.h) */
   double E[NQ_MAX][24], G2[NQ_MAX][12];
   ab_beam_sec sec[NQ_MAX]; /* the section at each point */
 } elem_pts;
@@ -433,10 +433,11 @@ ab_status ab_beam_elem_timoshenko(ab_ctx *ctx, const ab_beam_elem_in *in, ab_bea
   AB_CHECK(ab_beam_elem_n_inner_stations(in) < AB_BEAM_QUAD_MAXSUB, AB_E_USAGE,
            "beam element [%g, %g] m holds %d section stations, at most %d: use more elements", in->r0, in->r1,
            ab_beam_elem_n_inner_stations(in), AB_BEAM_QUAD_MAXSUB - 1);
-  AB_CHECK(!pts_setup(in, nq, &p) && !end_loads(&p, K11, KB), AB_E_SINGULAR,
-           "beam element [%g, %g] m: the stiffness is singular there: the section stiffnesses (EI_flap, EI_lag, GJ, EA) "
-           "are too small to be represented (a zero-stiffness span); check the section table between these radii",
-           in->r0, in->r1);
+  AB_CHECK(
+      !pts_setup(in, nq, &p) && !end_loads(&p, K11, KB), AB_E_SINGULAR,
+      "beam element [%g, %g] m: the stiffness is singular there: the section stiffnesses (EI_flap, EI_lag, GJ, EA) "
+      "are too small to be represented (a zero-stiffness span); check the section table between these radii",
+      in->r0, in->r1);
 
   /* only the ND x ND leading parts of the matrices are used (beam_impl.h: row-major ndof x ndof) */
   out->ndof = ND;

@@ -109,7 +109,8 @@ int main(void) {
       }
     }
     {
-      const double *a[4] = {o_new->M, o_new->Ke, o_new->Kw, o_new->G}, *b[4] = {o_ref->M, o_ref->Ke, o_ref->Kw, o_ref->G};
+      const double *a[4] = {o_new->M, o_new->Ke, o_new->Kw, o_new->G},
+                   *b[4] = {o_ref->M, o_ref->Ke, o_ref->Kw, o_ref->G};
       for (int m = 0; m < 4; m++) {
         int zs;
         double d = rel_diff(a[m], b[m], 12, &zs);
@@ -129,7 +130,8 @@ int main(void) {
     for (int i = 0; i < 3; i++) S[i] = c % 3 ? range(-1, 1) : 0.0;
     for (int i = 0; i < 9; i++) R[i] = range(-1, 1);
     for (int i = 0; i < 3; i++) /* Q = R R^T: a second moment (symmetric, positive semi-definite) */
-      for (int j = 0; j < 3; j++) Q[i * 3 + j] = R[i * 3] * R[j * 3] + R[i * 3 + 1] * R[j * 3 + 1] + R[i * 3 + 2] * R[j * 3 + 2];
+      for (int j = 0; j < 3; j++)
+        Q[i * 3 + j] = R[i * 3] * R[j * 3] + R[i * 3 + 1] * R[j * 3 + 1] + R[i * 3 + 2] * R[j * 3 + 2];
     ab_beam_rigid_inertia(m, S, Q, r, pc, M1, G1, K1);
     ref_rigid_inertia(m, S, Q, r, pc, M2, G2, K2);
     worst_ri = fmax(worst_ri, rel_diff(M1, M2, 6, &zs));

@@ -80,8 +80,8 @@ int main(int argc, char **argv) {
   printf("uniform cantilever, %s element (shear-rigid), 10 modes, ARPACK shift-invert + CHOLMOD\n",
          ab_beam_element_name(elem));
   printf("%8s %7s %10s %10s %10s %10s %8s %10s %9s %8s %8s %11s %11s %8s\n", "elements", "dofs", "assemble_s",
-         "factor_s", "eigen_s", "total_s", "asm_cpu", "total_cpu", "peak_MB", "flt_asm", "flt_sol", "err_1F", "err_1F_scl",
-         "growth");
+         "factor_s", "eigen_s", "total_s", "asm_cpu", "total_cpu", "peak_MB", "flt_asm", "flt_sol", "err_1F",
+         "err_1F_scl", "growth");
   for (int c = 0; c < 3; c++) {
     int ne = sizes[c];
     bf_model f;
@@ -127,7 +127,7 @@ int main(int argc, char **argv) {
     te = r->stats.seconds_eigen;
     err = fabs(r->omega[0] - exact) / exact;
     mem = peak_mb(); /* before the scaled pass */
-    if (!once) { /* the same with rotations scaled by h */
+    if (!once) {     /* the same with rotations scaled by h */
       int n = ab_beam_n_dof(b);
       double *d = malloc(sizeof(double) * (size_t)n), h = 1.0 / ne;
       ab_fem_matrix *M2, *K2, *W2;
@@ -150,8 +150,8 @@ int main(int argc, char **argv) {
       ab_fem_matrix_destroy(&W2);
       free(d);
     }
-    printf("%8d %7d %10.4f %10.4f %10.4f %10.4f %8.4f %10.4f %9.1f %8ld %8ld %11.3e %11.3e", ne, ab_beam_n_dof(b), t1 - t0,
-           tf, te, t2 - t0, c1 - c0, c2 - c0, mem, f1 - f0, f2 - f1, err, err2);
+    printf("%8d %7d %10.4f %10.4f %10.4f %10.4f %8.4f %10.4f %9.1f %8ld %8ld %11.3e %11.3e", ne, ab_beam_n_dof(b),
+           t1 - t0, tf, te, t2 - t0, c1 - c0, c2 - c0, mem, f1 - f0, f2 - f1, err, err2);
     if (n_prev) printf(" %8.2f", log((c2 - c0) / t_prev) / log((double)ne / n_prev));
     printf("\n%8s user/sys CPU s: assembly %.3f / %.3f, solve %.3f / %.3f\n", "", u1 - u0, k1 - k0, u2 - u1, k2 - k1);
     t_prev = c2 - c0;
@@ -164,7 +164,8 @@ int main(int argc, char **argv) {
       "wall seconds (factor/eigen: modal's statistics), total_cpu = process CPU seconds of assembly + solve;\n"
       "growth = log(total_cpu ratio) / log(size ratio) (target <= 1.2); err = |omega_1 - exact| / exact;\n"
       "err_1F_scl: same with the rotational DOFs scaled by the element length; flt_asm, flt_sol: minor page faults\n"
-      "(first touch of fresh memory, 4 KiB each) in assembly and in create + solve. Run with OPENBLAS_NUM_THREADS=1.\n");
+      "(first touch of fresh memory, 4 KiB each) in assembly and in create + solve. Run with "
+      "OPENBLAS_NUM_THREADS=1.\n");
   ab_ctx_destroy(&ctx);
   return 0;
 }
