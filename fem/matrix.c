@@ -255,9 +255,12 @@ void ab_fem_matrix_mult(const ab_fem_matrix *A, double alpha, const double *x, d
 }
 
 void ab_fem_matrix_mult_transpose(const ab_fem_matrix *A, double alpha, const double *x, double beta, double *y) {
-  for (int c = 0; c < A->n; c++) {
+  /* the arrays in locals: the stores to y cannot alias them then, so they stay in registers */
+  const int *cp = A->colptr, *ri = A->rowind, n = A->n;
+  const double *v = A->val;
+  for (int c = 0, p = cp[0]; c < n; c++) {
     double t = 0.0;
-    for (int p = A->colptr[c]; p < A->colptr[c + 1]; p++) t += A->val[p] * x[A->rowind[p]];
+    for (const int p1 = cp[c + 1]; p < p1; p++) t += v[p] * x[ri[p]];
     y[c] = beta == 0.0 ? alpha * t : alpha * t + beta * y[c];
   }
 }
