@@ -225,6 +225,17 @@ static void print_errors(const ab_ctx *ctx) {
   if (ab_ctx_error_dropped(ctx) > 0) fprintf(stderr, "aeroblade: %d more errors not shown\n", ab_ctx_error_dropped(ctx));
 }
 
+/* OpenBLAS starts a thread per core and spins them on every BLAS call; on a blade problem's small dense blocks
+ * (projected eigenproblems of the sweeps, ARPACK's vector work) that costs more than it gives: `fan` over 400 speeds
+ * took 0.30 s wall / 0.31 s CPU with the default threads against 0.10 s / 0.10 s with one (BO-105, 2 cores).
+ * One thread unless the user chose (OPENBLAS_NUM_THREADS / OMP_NUM_THREADS); the weak reference keeps any other
+ * BLAS working. */
+extern void openblas_set_num_threads(int n) __attribute__((weak));
+static void blas_threads(void) {
+  if (openblas_set_num_threads && !getenv("OPENBLAS_NUM_THREADS") && !getenv("OMP_NUM_THREADS"))
+    openblas_set_num_threads(1);
+}
+
 int main(int argc, char **argv) {
   ab_ctx *ctx = NULL;
   ab_cli_common common = {0};
@@ -236,6 +247,7 @@ int main(int argc, char **argv) {
     usage(stderr);
     return 1;
   }
+  blas_threads();
   if (strcmp(argv[1], "--version") == 0) {
     printf("aeroblade %s\n", AB_VERSION_STRING);
     return 0;
