@@ -27,10 +27,10 @@ struct ab_modal_sym {
   double warm_sigma; /* > 0: shift just below the previous solve's clustered spectrum, tried first */
   /* ARPACK workspace (nev = opts.n_modes, ncv) */
   int nev, ncv, lworkl;
-  double *resid, *V, *workd, *workl, *d, *Z;
+  double *resid, *V, *workd, *workl, *d; /* dseupd writes the Ritz vectors into the result's shapes */
   int *select;
-  /* residual workspace */
-  double *Kx, *Mx;
+  /* residual workspace (K X, M X) of the dense path; the ARPACK path uses V once dseupd is done */
+  double *Kx;
   /* dense path */
   double *Kd, *Md, *w, *work;
   int *iwork, lwork, liwork;

@@ -150,10 +150,8 @@ void ab_modal_sym_destroy(ab_modal_sym **s) {
   ab_free(p->workd);
   ab_free(p->workl);
   ab_free(p->d);
-  ab_free(p->Z);
   ab_free(p->select);
   ab_free(p->Kx);
-  ab_free(p->Mx);
   ab_free(p->Kd);
   ab_free(p->Md);
   ab_free(p->w);
@@ -209,8 +207,6 @@ ab_status ab_modal_sym_create(ab_ctx *ctx, const ab_fem_matrix *M, const ab_fem_
            "automatic shift needs shift_start > 0, shift_growth > 1 and max_shift_tries >= 1 (got %g, %g, %d)",
            o.shift_start, o.shift_growth, o.max_shift_tries);
   AB_ALLOC(p, 1);
-  AB_ALLOC(p->Kx, (size_t)n * (size_t)o.n_modes);
-  AB_ALLOC(p->Mx, (size_t)n * (size_t)o.n_modes);
   {
     /* the symmetric solver reads one triangle in CHOLMOD and the other in products: insist on symmetry */
     const ab_fem_matrix *mats[3] = {M, Ke, Komega};
@@ -276,6 +272,7 @@ ab_status ab_modal_sym_create(ab_ctx *ctx, const ab_fem_matrix *M, const ab_fem_
     AB_CHECK(n <= AB_MODAL_DENSE_MAX, AB_E_USAGE,
              "the dense eigen-solver is for small problems (%d DOFs > %d): use the ARPACK method", n,
              AB_MODAL_DENSE_MAX);
+    AB_ALLOC(p->Kx, 2 * (size_t)n * (size_t)o.n_modes); /* residual workspace: K X and M X */
     AB_ALLOC(p->Kd, (size_t)n * (size_t)n);
     AB_ALLOC(p->Md, (size_t)n * (size_t)n);
     AB_ALLOC(p->w, n);
@@ -304,8 +301,7 @@ ab_status ab_modal_sym_create(ab_ctx *ctx, const ab_fem_matrix *M, const ab_fem_
     AB_ALLOC(p->V, (size_t)n * (size_t)ncv);
     AB_ALLOC(p->workd, 3 * (size_t)n);
     AB_ALLOC(p->workl, p->lworkl);
-    AB_ALLOC(p->d, ncv);
-    AB_ALLOC(p->Z, (size_t)n * (size_t)p->nev);
+    AB_ALLOC(p->d, ncv); /* dseupd writes the Ritz vectors straight into the result; the residuals use V */
     AB_ALLOC(p->select, ncv);
     AB_TRY(ab_fem_chol_create(ctx, &p->chol));
     /* symbolic analysis once, on the union pattern of Ke, Komega and M */
@@ -369,9 +365,11 @@ static void block_mult(const ab_fem_matrix *A, int nb, const double *X, double *
 }
 
 /* Post-process eigenpairs in res (omega2[j], shape[:, j] for j < nm): sort increasing, M-normalise,
- * fix the sign (largest component positive), omega, residuals. No allocation. */
-static void finish_modes(ab_modal_sym *s, const ab_fem_matrix *K, ab_modal_result *res, int nm) {
+ * fix the sign (largest component positive), omega, residuals. W: workspace of 2 n cb doubles (K X and
+ * M X for cb modes at a time: ARPACK's Lanczos basis V once dseupd is done, cb = ncv / 2). No allocation. */
+static void finish_modes(ab_modal_sym *s, const ab_fem_matrix *K, ab_modal_result *res, int nm, double *W, int cb) {
   int n = s->n;
+  double *kx_blk = W, *mx_blk = W;
   for (int a = 0; a < nm; a++) { /* selection sort with column swaps (nm small) */
     int best = a;
     for (int b = a + 1; b < nm; b++)
@@ -388,13 +386,19 @@ static void finish_modes(ab_modal_sym *s, const ab_fem_matrix *K, ab_modal_resul
       }
     }
   }
-  /* K X and M X for all modes in two sweeps over the matrices (block products) */
-  block_mult(K, nm, res->shape, s->Kx);
-  block_mult(s->M, nm, res->shape, s->Mx);
   for (int j = 0; j < nm; j++) {
-    double *x = res->shape + (size_t)j * n, *kx = s->Kx + (size_t)j * n, *mx = s->Mx + (size_t)j * n;
+    double *x = res->shape + (size_t)j * n, *kx, *mx;
     double mm = 0, big = 0, lam = res->omega2[j], nr = 0, nk = 0, nmx = 0, den, sc;
-    int ib = 0;
+    int ib = 0, jc = j % cb;
+    if (jc == 0) { /* K X and M X for the next cb modes in two sweeps over the matrices (block products) */
+      int m = nm - j < cb ? nm - j : cb;
+      block_mult(K, m, x, W);
+      block_mult(s->M, m, x, W + (size_t)m * n);
+      kx_blk = W;
+      mx_blk = W + (size_t)m * n;
+    }
+    kx = kx_blk + (size_t)jc * n;
+    mx = mx_blk + (size_t)jc * n;
     for (int i = 0; i < n; i++) {
       mm += x[i] * mx[i];
       if (fabs(x[i]) > big) big = fabs(x[i]), ib = i;
@@ -443,7 +447,7 @@ static ab_status solve_dense(ab_ctx *ctx, ab_modal_sym *s, const ab_fem_matrix *
   }
   AB_CHECK(isfinite(res->omega2[0]) && isfinite(res->omega2[s->nev - 1]), AB_E_NUMERIC,
            "the dense eigen-solver returned non-finite eigenvalues: check the matrices for NaN or Inf");
-  finish_modes(s, K, res, s->nev);
+  finish_modes(s, K, res, s->nev, s->Kx, s->nev);
   res->stats.sigma = 0.0;
   res->stats.n_converged = s->nev;
   res->stats.seconds_eigen = now() - t0;
@@ -556,12 +560,10 @@ static ab_status solve_arpack(ab_ctx *ctx, ab_modal_sym *s, double H, double Om2
              s->lworkl, &info);
     if (ido == -1 || ido == 1) {
       double *x = s->workd + ipntr[0] - 1, *y = s->workd + ipntr[1] - 1;
-      const double *Mx;
-      if (ido == -1) {
-        ab_fem_matrix_mult_transpose(s->M, 1.0, x, 0.0, s->Mx);
-        Mx = s->Mx;
-      } else {
-        Mx = s->workd + ipntr[2] - 1;
+      const double *Mx = s->workd + ipntr[2] - 1;
+      if (ido == -1) { /* M x into y, then the solve in place (no n-sized buffer of our own) */
+        ab_fem_matrix_mult_transpose(s->M, 1.0, x, 0.0, y);
+        Mx = y;
       }
       AB_TRY(ab_fem_chol_solve(ctx, s->chol, Mx, y));
       res->stats.n_op++;
@@ -583,7 +585,8 @@ static ab_status solve_arpack(ab_ctx *ctx, ab_modal_sym *s, double H, double Om2
   }
   AB_CHECK(info == 0, info > 0 ? AB_E_NO_CONVERGENCE : AB_E_LIBRARY, "ARPACK dsaupd failed (info %d): %s", (int)info,
            arpack_info_text((int)info));
-  dseupd_c(1, "A", s->select, s->d, s->Z, n, res->stats.sigma, "G", n, "LM", s->nev, s->opts.tol, s->resid, s->ncv,
+  /* Ritz vectors straight into the result (n_max >= nev columns of n) */
+  dseupd_c(1, "A", s->select, s->d, res->shape, n, res->stats.sigma, "G", n, "LM", s->nev, s->opts.tol, s->resid, s->ncv,
            s->V, n, iparam, ipntr, s->workd, s->workl, s->lworkl, &info);
   AB_CHECK(info == 0, info == -14 ? AB_E_NO_CONVERGENCE : AB_E_LIBRARY, "ARPACK dseupd failed (info %d): %s", (int)info,
            arpack_info_text((int)info));
@@ -595,9 +598,9 @@ static ab_status solve_arpack(ab_ctx *ctx, ab_modal_sym *s, double H, double Om2
     AB_CHECK(isfinite(s->d[j]), AB_E_NUMERIC,
              "ARPACK returned a non-finite eigenvalue: check the matrices for NaN or Inf");
     res->omega2[j] = s->d[j];
-    memcpy(res->shape + (size_t)j * n, s->Z + (size_t)j * n, (size_t)n * sizeof(double));
   }
-  finish_modes(s, eval_A(s, H, Om2, 0.0), res, s->nev); /* the factor is done: lcA may hold K now */
+  /* the factor is done: lcA may hold K now; the Lanczos basis V is free (the next solve restarts) */
+  finish_modes(s, eval_A(s, H, Om2, 0.0), res, s->nev, s->V, s->ncv / 2);
   {
     /* when the wanted eigenvalues sit in a cluster farther from 0 than its width, a shift just below the
      * cluster separates them far better than sigma = 0: remember one for the next solve (sweeps) */
