@@ -536,8 +536,11 @@ static void test_strace(const char *self) {
     return;
   }
   char cmd[4096];
-  snprintf(cmd, sizeof cmd, "strace -f -e trace=%%file -o rt_strace.txt \"%s\" --load-only %s > /dev/null 2>&1", self,
-           EXPORT);
+  /* LeakSanitizer cannot run under ptrace (it stops the world with ptrace itself): off for this child in ASan builds */
+  snprintf(cmd, sizeof cmd,
+           "ASAN_OPTIONS=\"${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0\" strace -f -e trace=%%file -o rt_strace.txt "
+           "\"%s\" --load-only %s > /dev/null 2>&1",
+           self, EXPORT);
   const int rc = system(cmd);
   AB_TEST_CHECK(rc == 0, "strace of the load ran (rc %d)", rc);
   FILE *f = fopen("rt_strace.txt", "r");
