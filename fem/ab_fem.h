@@ -74,6 +74,12 @@ ab_status ab_fem_matrix_from_csc_take(ab_ctx *ctx, int n, const int *colptr, con
 /* Copy without the exact zeros of A (diagonal entries are always kept). For work on fixed values:
  * assembled matrices keep their zeros so that patterns do not depend on values. */
 ab_status ab_fem_matrix_copy_nonzero(ab_ctx *ctx, const ab_fem_matrix *A, ab_fem_matrix **B);
+/* Copies B[0..k-1] of A[0..k-1] (same size) on one shared pattern: the union of their entries without the
+ * exact zeros (diagonal entries kept); a union entry a matrix lacks is stored as 0. B[0] owns the pattern,
+ * B[1..] refer to it (B[0] must outlive them; each is destroyed with ab_fem_matrix_destroy). Products and
+ * combinations on the copies have the sums of ab_fem_matrix_copy_nonzero's, plus exact zero terms; an
+ * ab_fem_lincomb over them needs no position maps and its result shares the pattern. */
+ab_status ab_fem_matrix_copy_nonzero_union(ab_ctx *ctx, int k, const ab_fem_matrix *const *A, ab_fem_matrix **B);
 void ab_fem_matrix_destroy(ab_fem_matrix **A);
 int ab_fem_matrix_n(const ab_fem_matrix *A);
 size_t ab_fem_matrix_nnz(const ab_fem_matrix *A);

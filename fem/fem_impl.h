@@ -29,6 +29,9 @@ struct ab_fem_matrix {
   int *colptr; /* n + 1 */
   int *rowind; /* nnz */
   double *val; /* nnz */
+  /* non-NULL: colptr and rowind belong to that matrix (a pattern shared by several value arrays:
+   * ab_fem_matrix_copy_nonzero_union, ab_fem_lincomb on such terms); destroy frees only val */
+  const ab_fem_matrix *pattern_of;
 };
 
 /* Allocate an n x n matrix with room for nnz entries (colptr zeroed). */

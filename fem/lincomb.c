@@ -11,6 +11,7 @@ struct ab_fem_lincomb {
   int nterms;
   const ab_fem_matrix **A; /* nterms, referenced */
   int **pos;               /* nterms arrays of A[k]->nnz output positions */
+  int shared;              /* 1: all terms and out on one pattern (pos unused) */
   ab_fem_matrix *out;
 };
 
@@ -49,10 +50,27 @@ ab_status ab_fem_lincomb_create(ab_ctx *ctx, int nterms, const ab_fem_matrix *co
   l->nterms = nterms;
   AB_ALLOC(l->A, nterms);
   AB_ALLOC(l->pos, nterms);
-  for (int k = 0; k < nterms; k++) {
-    l->A[k] = A[k];
-    AB_ALLOC(l->pos[k], A[k]->nnz);
+  for (int k = 0; k < nterms; k++) l->A[k] = A[k];
+  {
+    /* terms on one shared pattern (ab_fem_matrix_copy_nonzero_union): the result shares it too, no maps */
+    int shared = 1;
+    for (int k = 1; k < nterms; k++)
+      shared &= A[k]->colptr == A[0]->colptr && A[k]->rowind == A[0]->rowind && A[k]->nnz == A[0]->nnz;
+    if (shared) {
+      AB_ALLOC(l->out, 1);
+      l->out->n = n;
+      l->out->nnz = A[0]->nnz;
+      l->out->colptr = A[0]->colptr;
+      l->out->rowind = A[0]->rowind;
+      l->out->pattern_of = A[0]->pattern_of ? A[0]->pattern_of : A[0];
+      AB_ALLOC(l->out->val, A[0]->nnz);
+      l->shared = 1;
+      *lc = l;
+      l = NULL;
+      goto cleanup;
+    }
   }
+  for (int k = 0; k < nterms; k++) AB_ALLOC(l->pos[k], A[k]->nnz);
   AB_ALLOC(ua, n);
   AB_ALLOC(ub, n);
   AB_ALLOC(colptr, (size_t)n + 1);
@@ -111,6 +129,27 @@ void ab_fem_lincomb_destroy(ab_fem_lincomb **lc) {
 
 const ab_fem_matrix *ab_fem_lincomb_eval(ab_fem_lincomb *lc, const double *c) {
   ab_fem_matrix *o = lc->out;
+  if (lc->shared) { /* one pass; the same sums in the same order as the scatter below: 0 + c_0 a_0 + c_1 a_1 ... */
+    double *ov = o->val;
+    const size_t nz = o->nnz;
+    const double *a0 = lc->A[0]->val, c0 = c[0];
+    if (lc->nterms == 1) {
+      for (size_t p = 0; p < nz; p++) ov[p] = 0.0 + c0 * a0[p];
+    } else if (lc->nterms == 2) {
+      const double *a1 = lc->A[1]->val, c1 = c[1];
+      for (size_t p = 0; p < nz; p++) ov[p] = (0.0 + c0 * a0[p]) + c1 * a1[p];
+    } else if (lc->nterms == 3) {
+      const double *a1 = lc->A[1]->val, *a2 = lc->A[2]->val, c1 = c[1], c2 = c[2];
+      for (size_t p = 0; p < nz; p++) ov[p] = ((0.0 + c0 * a0[p]) + c1 * a1[p]) + c2 * a2[p];
+    } else {
+      for (size_t p = 0; p < nz; p++) {
+        double t = 0.0;
+        for (int k = 0; k < lc->nterms; k++) t += c[k] * lc->A[k]->val[p];
+        ov[p] = t;
+      }
+    }
+    return o;
+  }
   memset(o->val, 0, o->nnz * sizeof *o->val);
   for (int k = 0; k < lc->nterms; k++) {
     const ab_fem_matrix *a = lc->A[k];

@@ -36,8 +36,10 @@ cleanup:
 
 void ab_fem_matrix_destroy(ab_fem_matrix **A) {
   if (!A || !*A) return;
-  ab_free((*A)->colptr);
-  ab_free((*A)->rowind);
+  if (!(*A)->pattern_of) {
+    ab_free((*A)->colptr);
+    ab_free((*A)->rowind);
+  }
   ab_free((*A)->val);
   ab_free(*A);
   *A = NULL;
@@ -213,6 +215,97 @@ ab_status ab_fem_matrix_copy_nonzero(ab_ctx *ctx, const ab_fem_matrix *A, ab_fem
   m = NULL;
 cleanup:
   ab_fem_matrix_destroy(&m);
+  return st;
+}
+
+/* kept entries of column c of A (exact zeros dropped, diagonal kept) merged into the sorted list u (cnt
+ * rows) through w; returns the new length, the result in w */
+static int merge_nonzero(const ab_fem_matrix *A, int c, const int *u, int cnt, int *w) {
+  int i = 0, k = 0, p = A->colptr[c];
+  const int pe = A->colptr[c + 1];
+  for (;;) {
+    while (p < pe && A->val[p] == 0.0 && A->rowind[p] != c) p++; /* skip dropped entries */
+    if (p >= pe) break;
+    if (i < cnt && u[i] < A->rowind[p]) {
+      w[k++] = u[i++];
+    } else {
+      if (i < cnt && u[i] == A->rowind[p]) i++;
+      w[k++] = A->rowind[p++];
+    }
+  }
+  while (i < cnt) w[k++] = u[i++];
+  return k;
+}
+
+ab_status ab_fem_matrix_copy_nonzero_union(ab_ctx *ctx, int k, const ab_fem_matrix *const *A, ab_fem_matrix **B) {
+  ab_status st = AB_OK;
+  int n, *ua = NULL, *ub = NULL;
+  size_t nz = 0;
+  ab_fem_matrix *owner = NULL;
+  AB_CHECK(k >= 1 && A != NULL && B != NULL, AB_E_USAGE, "ab_fem_matrix_copy_nonzero_union: bad arguments");
+  for (int i = 0; i < k; i++) B[i] = NULL;
+  for (int i = 0; i < k; i++)
+    AB_CHECK(A[i] != NULL, AB_E_USAGE, "ab_fem_matrix_copy_nonzero_union: matrix %d is NULL", i);
+  n = A[0]->n;
+  for (int i = 1; i < k; i++)
+    AB_CHECK(A[i]->n == n, AB_E_USAGE, "ab_fem_matrix_copy_nonzero_union: matrix %d is %d x %d, matrix 0 is %d x %d", i,
+             A[i]->n, A[i]->n, n, n);
+  AB_ALLOC(ua, (size_t)n + 1);
+  AB_ALLOC(ub, (size_t)n + 1);
+  /* pass 1: union sizes */
+  for (int c = 0; c < n; c++) {
+    int cnt = 0, *u = ua, *w = ub, *t;
+    for (int i = 0; i < k; i++) {
+      cnt = merge_nonzero(A[i], c, u, cnt, w);
+      t = u, u = w, w = t;
+    }
+    nz += (size_t)cnt;
+  }
+  AB_TRY(ab_fem_matrix_alloc_(ctx, n, nz, &owner));
+  /* pass 2: the pattern */
+  nz = 0;
+  for (int c = 0; c < n; c++) {
+    int cnt = 0, *u = ua, *w = ub, *t;
+    for (int i = 0; i < k; i++) {
+      cnt = merge_nonzero(A[i], c, u, cnt, w);
+      t = u, u = w, w = t;
+    }
+    owner->colptr[c] = (int)nz;
+    memcpy(owner->rowind + nz, u, (size_t)cnt * sizeof *u);
+    nz += (size_t)cnt;
+  }
+  owner->colptr[n] = (int)nz;
+  B[0] = owner;
+  owner = NULL;
+  for (int i = 1; i < k; i++) {
+    AB_ALLOC(B[i], 1);
+    B[i]->n = n;
+    B[i]->nnz = nz;
+    B[i]->colptr = B[0]->colptr;
+    B[i]->rowind = B[0]->rowind;
+    B[i]->pattern_of = B[0];
+    AB_ALLOC(B[i]->val, nz);
+  }
+  /* values: both row lists sorted; union entries absent from A[i] (or exact zeros of it) are 0 */
+  for (int i = 0; i < k; i++) {
+    const ab_fem_matrix *a = A[i];
+    double *v = B[i]->val;
+    const int *cp = B[0]->colptr, *ri = B[0]->rowind;
+    for (int c = 0; c < n; c++) {
+      int p = a->colptr[c];
+      const int pe = a->colptr[c + 1];
+      for (int q = cp[c]; q < cp[c + 1]; q++) {
+        while (p < pe && a->rowind[p] < ri[q]) p++;
+        v[q] = p < pe && a->rowind[p] == ri[q] ? a->val[p] : 0.0;
+      }
+    }
+  }
+cleanup:
+  if (st != AB_OK && B)
+    for (int i = k - 1; i >= 0; i--) ab_fem_matrix_destroy(&B[i]); /* views first, then the owner */
+  ab_fem_matrix_destroy(&owner);
+  ab_free(ua);
+  ab_free(ub);
   return st;
 }
 

@@ -142,9 +142,9 @@ void ab_modal_sym_destroy(ab_modal_sym **s) {
   ab_fem_lincomb_destroy(&p->lcA);
   ab_fem_chol_destroy(&p->chol);
   ab_ctx_destroy(&p->scratch);
-  ab_fem_matrix_destroy(&p->Mc);
-  ab_fem_matrix_destroy(&p->Kec);
+  ab_fem_matrix_destroy(&p->Kec); /* Mc owns the shared pattern: last */
   ab_fem_matrix_destroy(&p->Kwc);
+  ab_fem_matrix_destroy(&p->Mc);
   ab_free(p->resid);
   ab_free(p->V);
   ab_free(p->workd);
@@ -237,10 +237,19 @@ ab_status ab_modal_sym_create(ab_ctx *ctx, const ab_fem_matrix *M, const ab_fem_
   p->opts = o;
   /* compacted copies: the blade matrices keep exact zeros so that their pattern never depends on
    * values; for the life of this solver the values are fixed, and dropping the zeros shrinks every
-   * product, the linear combination and the factor (often by a factor of several) */
-  AB_TRY(ab_fem_matrix_copy_nonzero(ctx, M, &p->Mc));
-  AB_TRY(ab_fem_matrix_copy_nonzero(ctx, Ke, &p->Kec));
-  if (Komega) AB_TRY(ab_fem_matrix_copy_nonzero(ctx, Komega, &p->Kwc));
+   * product, the linear combination and the factor (often by a factor of several). The three copies
+   * share one pattern (the union of their non-zeros, owned by Mc): the combination below is then a
+   * plain pass over value arrays and its result shares the pattern too (one pattern instead of four,
+   * no position maps; products gain only exact zero terms) */
+  {
+    const ab_fem_matrix *src[3] = {M, Ke, Komega};
+    ab_fem_matrix *cp[3] = {NULL, NULL, NULL};
+    st = ab_fem_matrix_copy_nonzero_union(ctx, Komega ? 3 : 2, src, cp);
+    p->Mc = cp[0];
+    p->Kec = cp[1];
+    p->Kwc = cp[2];
+    if (st != AB_OK) goto cleanup;
+  }
   p->M = p->Mc;
   p->Ke = p->Kec;
   p->Komega = p->Kwc;

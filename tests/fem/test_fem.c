@@ -208,6 +208,65 @@ static void test_triplet_matrix(ab_ctx *ctx) {
     ab_fem_matrix_destroy(&C);
     ab_fem_triplet_destroy(&tz);
   }
+  /* copies on one shared pattern: union of the non-zeros; values kept; a lincomb over them shares the
+   * pattern and equals (bitwise) the lincomb over separate copies (same sums, plus exact zero terms) */
+  {
+    ab_fem_triplet *t1 = NULL, *t2 = NULL;
+    ab_fem_matrix *Z1 = NULL, *Z2 = NULL, *U[2] = {NULL, NULL}, *S1 = NULL, *S2 = NULL;
+    ab_fem_lincomb *lu = NULL, *ls = NULL;
+    int idx[3] = {0, 1, 2};
+    double b1[9] = {0, 1, 0, 1, 2, 0, 0, 0, 3}, b2[9] = {4, 0, 0.5, 0, 0, 0, 0.5, 0, 0};
+    double cc[2] = {0.3, -1.7};
+    ab_fem_triplet_create(ctx, 3, 0, &t1);
+    ab_fem_triplet_create(ctx, 3, 0, &t2);
+    ab_fem_triplet_add_block(ctx, t1, 3, idx, b1);
+    ab_fem_triplet_add_block(ctx, t2, 3, idx, b2);
+    ab_fem_matrix_from_triplet(ctx, t1, &Z1);
+    ab_fem_matrix_from_triplet(ctx, t2, &Z2);
+    st = ab_fem_matrix_copy_nonzero_union(ctx, 2, (const ab_fem_matrix *const[2]){Z1, Z2}, U);
+    /* union of {(0,1), (1,0), diagonal} and {(0,2), (2,0), diagonal}: 3 + 4 = 7 entries */
+    AB_TEST_CHECK(st == AB_OK && ab_fem_matrix_nnz(U[0]) == 7 && ab_fem_matrix_nnz(U[1]) == 7,
+                  "copy_nonzero_union: 7 entries in the union (got %zu)", U[0] ? ab_fem_matrix_nnz(U[0]) : 0);
+    if (st == AB_OK) {
+      const int *cp0, *cp1, *ri0, *ri1;
+      int same = 1;
+      ab_fem_matrix_csc(U[0], &cp0, &ri0, NULL);
+      ab_fem_matrix_csc(U[1], &cp1, &ri1, NULL);
+      AB_TEST_CHECK(cp0 == cp1 && ri0 == ri1, "copy_nonzero_union: one shared pattern");
+      for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+          same &= ab_fem_matrix_get(U[0], i, j) == ab_fem_matrix_get(Z1, i, j) &&
+                  ab_fem_matrix_get(U[1], i, j) == ab_fem_matrix_get(Z2, i, j);
+      AB_TEST_CHECK(same, "copy_nonzero_union keeps every value");
+      ab_fem_matrix_copy_nonzero(ctx, Z1, &S1);
+      ab_fem_matrix_copy_nonzero(ctx, Z2, &S2);
+      ab_fem_lincomb_create(ctx, 2, (const ab_fem_matrix *const[2]){U[0], U[1]}, &lu);
+      ab_fem_lincomb_create(ctx, 2, (const ab_fem_matrix *const[2]){S1, S2}, &ls);
+      if (lu && ls) {
+        const ab_fem_matrix *ou = ab_fem_lincomb_eval(lu, cc), *os = ab_fem_lincomb_eval(ls, cc);
+        const int *cpo;
+        int eq = ab_fem_matrix_nnz(ou) == ab_fem_matrix_nnz(os);
+        ab_fem_matrix_csc(ou, &cpo, NULL, NULL);
+        AB_TEST_CHECK(cpo == cp0, "lincomb over shared-pattern terms shares their pattern");
+        for (int i = 0; i < 3; i++)
+          for (int j = 0; j < 3; j++) {
+            double d = cc[0] * ab_fem_matrix_get(Z1, i, j) + cc[1] * ab_fem_matrix_get(Z2, i, j);
+            eq &= ab_fem_matrix_get(ou, i, j) == ab_fem_matrix_get(os, i, j) && ab_fem_matrix_get(ou, i, j) == d;
+          }
+        AB_TEST_CHECK(eq, "lincomb on the shared pattern = lincomb on separate copies = dense sum (bitwise)");
+      }
+    }
+    ab_fem_lincomb_destroy(&lu);
+    ab_fem_lincomb_destroy(&ls);
+    ab_fem_matrix_destroy(&U[1]);
+    ab_fem_matrix_destroy(&U[0]);
+    ab_fem_matrix_destroy(&S1);
+    ab_fem_matrix_destroy(&S2);
+    ab_fem_matrix_destroy(&Z1);
+    ab_fem_matrix_destroy(&Z2);
+    ab_fem_triplet_destroy(&t1);
+    ab_fem_triplet_destroy(&t2);
+  }
   /* from_csc input checks */
   {
     int bcp[3] = {0, 2, 3}, bri[3] = {1, 0, 1};
@@ -616,7 +675,7 @@ static void test_argument_errors(ab_ctx *ctx) {
   struct {
     ab_status st;
     const char *msg;
-  } c[32];
+  } c[40];
   int nc = 0;
 #define EXPECT(call, text) (c[nc].st = (call), c[nc].msg = (text), nc++)
   ab_fem_triplet_create(ctx, 2, 0, &t);
@@ -636,6 +695,22 @@ static void test_argument_errors(ab_ctx *ctx) {
   EXPECT(ab_fem_matrix_from_csc_take(ctx, 2, cp_dec, ri, NULL, &B), "ab_fem_matrix_from_csc_take: bad arguments");
   EXPECT(ab_fem_matrix_copy(ctx, NULL, &B), "ab_fem_matrix_copy: bad arguments");
   EXPECT(ab_fem_matrix_copy_nonzero(ctx, NULL, &B), "ab_fem_matrix_copy_nonzero: bad arguments");
+  {
+    ab_fem_matrix *U[2];
+    ab_fem_matrix *B3 = NULL;
+    ab_fem_triplet *t3 = NULL;
+    ab_fem_triplet_create(ctx, 3, 0, &t3);
+    ab_fem_triplet_add(ctx, t3, 2, 2, 1.0);
+    ab_fem_matrix_from_triplet(ctx, t3, &B3);
+    EXPECT(ab_fem_matrix_copy_nonzero_union(ctx, 0, (const ab_fem_matrix *const[1]){A}, U),
+           "ab_fem_matrix_copy_nonzero_union: bad arguments");
+    EXPECT(ab_fem_matrix_copy_nonzero_union(ctx, 2, (const ab_fem_matrix *const[2]){A, NULL}, U),
+           "ab_fem_matrix_copy_nonzero_union: matrix 1 is NULL");
+    EXPECT(ab_fem_matrix_copy_nonzero_union(ctx, 2, (const ab_fem_matrix *const[2]){A, B3}, U),
+           "ab_fem_matrix_copy_nonzero_union: matrix 1 is 3 x 3, matrix 0 is 2 x 2");
+    ab_fem_matrix_destroy(&B3);
+    ab_fem_triplet_destroy(&t3);
+  }
   EXPECT(ab_fem_matrix_write_mm(ctx, NULL, "x.mtx", NULL), "ab_fem_matrix_write_mm: bad arguments");
   EXPECT(ab_fem_lincomb_create(ctx, 1, (const ab_fem_matrix *const[1]){A}, NULL), "ab_fem_lincomb_create: lc is NULL");
   EXPECT(ab_fem_lincomb_create(ctx, 0, (const ab_fem_matrix *const[1]){A}, &lc),
@@ -717,6 +792,16 @@ static ab_status create_all(ab_ctx *ctx) {
   AB_TRY(ab_fem_matrix_copy(ctx, A, &B));
   ab_fem_matrix_destroy(&B);
   AB_TRY(ab_fem_matrix_copy_nonzero(ctx, A, &B));
+  {
+    ab_fem_matrix *U[2] = {NULL, NULL};
+    ab_fem_lincomb *luc = NULL;
+    st = ab_fem_matrix_copy_nonzero_union(ctx, 2, (const ab_fem_matrix *const[2]){A, B}, U);
+    if (st == AB_OK) st = ab_fem_lincomb_create(ctx, 2, (const ab_fem_matrix *const[2]){U[0], U[1]}, &luc);
+    ab_fem_lincomb_destroy(&luc);
+    ab_fem_matrix_destroy(&U[1]);
+    ab_fem_matrix_destroy(&U[0]);
+    if (st != AB_OK) goto cleanup;
+  }
   terms[0] = A;
   terms[1] = B;
   AB_TRY(ab_fem_lincomb_create(ctx, 2, terms, &lc));
