@@ -237,6 +237,12 @@ static int merge_nonzero(const ab_fem_matrix *A, int c, const int *u, int cnt, i
   return k;
 }
 
+static int any_nonzero(const ab_fem_matrix *const *A, int k, int p) {
+  for (int i = 0; i < k; i++)
+    if (A[i]->val[p] != 0.0) return 1;
+  return 0;
+}
+
 ab_status ab_fem_matrix_copy_nonzero_union(ab_ctx *ctx, int k, const ab_fem_matrix *const *A, ab_fem_matrix **B) {
   ab_status st = AB_OK;
   int n, *ua = NULL, *ub = NULL;
@@ -250,9 +256,48 @@ ab_status ab_fem_matrix_copy_nonzero_union(ab_ctx *ctx, int k, const ab_fem_matr
   for (int i = 1; i < k; i++)
     AB_CHECK(A[i]->n == n, AB_E_USAGE, "ab_fem_matrix_copy_nonzero_union: matrix %d is %d x %d, matrix 0 is %d x %d", i,
              A[i]->n, A[i]->n, n, n);
+  {
+    /* the usual case (the matrices of one assembly): one pattern; keep an entry where any value is non-zero */
+    int same = 1;
+    for (int i = 1; i < k && same; i++)
+      same = A[i]->nnz == A[0]->nnz &&
+             (A[i]->colptr == A[0]->colptr || !memcmp(A[i]->colptr, A[0]->colptr, ((size_t)n + 1) * sizeof(int))) &&
+             (A[i]->rowind == A[0]->rowind || !memcmp(A[i]->rowind, A[0]->rowind, A[0]->nnz * sizeof(int)));
+    if (same) {
+      const int *cp = A[0]->colptr, *ri = A[0]->rowind;
+#define AB_KEEP(p, c) (ri[p] == (c) || any_nonzero(A, k, p))
+      for (int c = 0; c < n; c++)
+        for (int p = cp[c]; p < cp[c + 1]; p++) nz += AB_KEEP(p, c);
+      AB_TRY(ab_fem_matrix_alloc_(ctx, n, nz, &owner));
+      B[0] = owner;
+      owner = NULL;
+      for (int i = 1; i < k; i++) {
+        AB_ALLOC(B[i], 1);
+        B[i]->n = n;
+        B[i]->nnz = nz;
+        B[i]->colptr = B[0]->colptr;
+        B[i]->rowind = B[0]->rowind;
+        B[i]->pattern_of = B[0];
+        AB_ALLOC(B[i]->val, nz);
+      }
+      nz = 0;
+      for (int c = 0; c < n; c++) {
+        B[0]->colptr[c] = (int)nz;
+        for (int p = cp[c]; p < cp[c + 1]; p++)
+          if (AB_KEEP(p, c)) {
+            B[0]->rowind[nz] = ri[p];
+            for (int i = 0; i < k; i++) B[i]->val[nz] = A[i]->val[p];
+            nz++;
+          }
+      }
+#undef AB_KEEP
+      B[0]->colptr[n] = (int)nz;
+      goto cleanup;
+    }
+  }
   AB_ALLOC(ua, (size_t)n + 1);
   AB_ALLOC(ub, (size_t)n + 1);
-  /* pass 1: union sizes */
+  /* general case. pass 1: union sizes */
   for (int c = 0; c < n; c++) {
     int cnt = 0, *u = ua, *w = ub, *t;
     for (int i = 0; i < k; i++) {

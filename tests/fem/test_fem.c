@@ -260,6 +260,33 @@ static void test_triplet_matrix(ab_ctx *ctx) {
     ab_fem_lincomb_destroy(&ls);
     ab_fem_matrix_destroy(&U[1]);
     ab_fem_matrix_destroy(&U[0]);
+    /* different patterns (the merging path): Z1 with {(1,2) = 5, (2,1) = 5, (0,0) = 0 kept as a diagonal} */
+    {
+      ab_fem_triplet *t3 = NULL;
+      ab_fem_matrix *Z3 = NULL;
+      ab_fem_triplet_create(ctx, 3, 0, &t3);
+      ab_fem_triplet_add(ctx, t3, 1, 2, 5.0);
+      ab_fem_triplet_add(ctx, t3, 2, 1, 5.0);
+      ab_fem_triplet_add(ctx, t3, 0, 0, 0.0);
+      ab_fem_matrix_from_triplet(ctx, t3, &Z3);
+      st = ab_fem_matrix_copy_nonzero_union(ctx, 2, (const ab_fem_matrix *const[2]){Z1, Z3}, U);
+      /* {(0,1), (1,0), diagonal} + {(1,2), (2,1), (0,0)}: 3 + 2 + 2 = 7 */
+      AB_TEST_CHECK(st == AB_OK && ab_fem_matrix_nnz(U[0]) == 7,
+                    "copy_nonzero_union of different patterns: 7 entries (got %zu)",
+                    U[0] ? ab_fem_matrix_nnz(U[0]) : 0);
+      if (st == AB_OK) {
+        int same = 1;
+        for (int i = 0; i < 3; i++)
+          for (int j = 0; j < 3; j++)
+            same &= ab_fem_matrix_get(U[0], i, j) == ab_fem_matrix_get(Z1, i, j) &&
+                    ab_fem_matrix_get(U[1], i, j) == ab_fem_matrix_get(Z3, i, j);
+        AB_TEST_CHECK(same, "copy_nonzero_union of different patterns keeps every value");
+      }
+      ab_fem_matrix_destroy(&U[1]);
+      ab_fem_matrix_destroy(&U[0]);
+      ab_fem_matrix_destroy(&Z3);
+      ab_fem_triplet_destroy(&t3);
+    }
     ab_fem_matrix_destroy(&S1);
     ab_fem_matrix_destroy(&S2);
     ab_fem_matrix_destroy(&Z1);
@@ -798,6 +825,11 @@ static ab_status create_all(ab_ctx *ctx) {
     st = ab_fem_matrix_copy_nonzero_union(ctx, 2, (const ab_fem_matrix *const[2]){A, B}, U);
     if (st == AB_OK) st = ab_fem_lincomb_create(ctx, 2, (const ab_fem_matrix *const[2]){U[0], U[1]}, &luc);
     ab_fem_lincomb_destroy(&luc);
+    ab_fem_matrix_destroy(&U[1]);
+    ab_fem_matrix_destroy(&U[0]);
+    if (st != AB_OK) goto cleanup;
+    /* one pattern (the fast path) */
+    st = ab_fem_matrix_copy_nonzero_union(ctx, 2, (const ab_fem_matrix *const[2]){A, A}, U);
     ab_fem_matrix_destroy(&U[1]);
     ab_fem_matrix_destroy(&U[0]);
     if (st != AB_OK) goto cleanup;
