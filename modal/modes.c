@@ -373,6 +373,55 @@ static void block_mult(const ab_fem_matrix *A, int nb, const double *X, double *
   }
 }
 
+/* YK = K X and YM = M X as block_mult does each (the same sums), in one pass when K and M share their
+ * pattern (the solver's matrices do): the row indices and the gathered X entries are loaded once. */
+static void block_mult2(const ab_fem_matrix *K, const ab_fem_matrix *M, int nb, const double *X, double *YK,
+                        double *YM) {
+  const int *cp, *ri, *cpm, *rim;
+  const double *vk, *vm;
+  int n = ab_fem_matrix_n(K);
+  ab_fem_matrix_csc(K, &cp, &ri, &vk);
+  ab_fem_matrix_csc(M, &cpm, &rim, &vm);
+  if (cp != cpm || ri != rim) {
+    block_mult(K, nb, X, YK);
+    block_mult(M, nb, X, YM);
+    return;
+  }
+  for (int j0 = 0; j0 < nb; j0 += 8) {
+    int m = nb - j0 < 8 ? nb - j0 : 8;
+    const double *Xb = X + (size_t)j0 * n;
+    double *Kb = YK + (size_t)j0 * n, *Mb = YM + (size_t)j0 * n;
+    for (int c = 0; c < n; c++) {
+      double tk[8] = {0}, tm[8] = {0};
+      if (m == 8) { /* constant trip count: the sums stay in registers */
+        for (int p = cp[c]; p < cp[c + 1]; p++) {
+          const double a = vk[p], b = vm[p];
+          const double *xr = Xb + ri[p];
+          for (int j = 0; j < 8; j++) {
+            const double x = xr[(size_t)j * n];
+            tk[j] += a * x;
+            tm[j] += b * x;
+          }
+        }
+      } else {
+        for (int p = cp[c]; p < cp[c + 1]; p++) {
+          const double a = vk[p], b = vm[p];
+          const double *xr = Xb + ri[p];
+          for (int j = 0; j < m; j++) {
+            const double x = xr[(size_t)j * n];
+            tk[j] += a * x;
+            tm[j] += b * x;
+          }
+        }
+      }
+      for (int j = 0; j < m; j++) {
+        Kb[(size_t)j * n + c] = tk[j];
+        Mb[(size_t)j * n + c] = tm[j];
+      }
+    }
+  }
+}
+
 /* Post-process eigenpairs in res (omega2[j], shape[:, j] for j < nm): sort increasing, M-normalise,
  * fix the sign (largest component positive), omega, residuals. W: workspace of 2 n cb doubles (K X and
  * M X for cb modes at a time: ARPACK's Lanczos basis V once dseupd is done, cb = ncv / 2). No allocation. */
@@ -401,8 +450,7 @@ static void finish_modes(ab_modal_sym *s, const ab_fem_matrix *K, ab_modal_resul
     int ib = 0, jc = j % cb;
     if (jc == 0) { /* K X and M X for the next cb modes in two sweeps over the matrices (block products) */
       int m = nm - j < cb ? nm - j : cb;
-      block_mult(K, m, x, W);
-      block_mult(s->M, m, x, W + (size_t)m * n);
+      block_mult2(K, s->M, m, x, W, W + (size_t)m * n);
       kx_blk = W;
       mx_blk = W + (size_t)m * n;
     }
