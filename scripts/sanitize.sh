@@ -16,13 +16,16 @@ UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 OPENBLAS_NUM_THREADS=1
 export ASAN_OPTIONS UBSAN_OPTIONS OPENBLAS_NUM_THREADS
 
+t0=$(date +%s)
 if [ "$what" = all ] || [ "$what" = asan ]; then
   cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DAB_WERROR=ON -DAB_SANITIZE=address,undefined >/dev/null
   cmake --build build-asan -j"$jobs"
   # the benchmarks are timing runs, not tests: left out here (label bench)
   ctest --test-dir build-asan -j"$jobs" --output-on-failure -LE 'bench|fuzz'
+  echo "sanitize.sh: ASan+UBSan+LSan stage (build + suite) took $(($(date +%s) - t0)) s"
 fi
 
+t1=$(date +%s)
 if [ "$what" = all ] || [ "$what" = valgrind ]; then
   command -v valgrind >/dev/null || { echo "sanitize.sh: valgrind not installed (apt-get install valgrind)" >&2; exit 1; }
   cmake -S . -B build-valgrind -DCMAKE_BUILD_TYPE=RelWithDebInfo -DAB_WERROR=ON -DAB_SANITIZE= >/dev/null
@@ -56,5 +59,6 @@ if [ "$what" = all ] || [ "$what" = valgrind ]; then
   run demo_mat examples 0 "$b/flightmodel_demo" "$b/vg_ghm.mat" "$b/vg_demo.csv"
   run demo_corrupt_mat examples 1 "$b/flightmodel_demo" ../tests/reliability/crashers/export_mat_readinfo_calloc_a.mat "$b/vg_bad.csv"
   echo "valgrind memcheck: $npass passed, $fail failed"
+  echo "sanitize.sh: valgrind stage (build + runs) took $(($(date +%s) - t1)) s"
   [ $fail -eq 0 ] || exit 1
 fi
