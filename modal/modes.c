@@ -17,13 +17,30 @@
  * ARPACK iteration may run at a time in a process.
  * SPDX-License-Identifier: GPL-2.0-or-later */
 #define _POSIX_C_SOURCE 200809L
+#define _DEFAULT_SOURCE /* madvise's MADV_HUGEPAGE (Linux; a no-op elsewhere) */
 #include <arpack.h>
 #include <lapacke.h>
 #include <math.h>
 #include <string.h>
+#include <stdint.h>
+#include <sys/mman.h>
 #include <time.h>
 
 #include "modal/modal_impl.h"
+
+/* Large workspace touched for the first time by the first solve: ask for transparent huge pages
+ * (Linux, THP in "madvise" mode) so that its first touch costs one fault per 2 MiB instead of one per
+ * 4 KiB (on a VM each fault is several microseconds). Advisory only: ignored where unsupported. */
+static void advise_huge(void *p, size_t bytes) {
+#ifdef MADV_HUGEPAGE
+  const uintptr_t huge = (uintptr_t)2 << 20;
+  uintptr_t a = ((uintptr_t)p + huge - 1) & ~(huge - 1), e = ((uintptr_t)p + bytes) & ~(huge - 1);
+  if (p && e > a) (void)madvise((void *)a, (size_t)(e - a), MADV_HUGEPAGE);
+#else
+  (void)p;
+  (void)bytes;
+#endif
+}
 
 static double now(void) {
   struct timespec ts;
@@ -64,6 +81,7 @@ ab_status ab_modal_result_create(ab_ctx *ctx, int n_dof, int n_max, ab_modal_res
   AB_ALLOC(r->omega, n_max);
   AB_ALLOC(r->zeta, n_max);
   AB_ALLOC(r->shape, (size_t)n_dof * (size_t)n_max);
+  advise_huge(r->shape, (size_t)n_dof * (size_t)n_max * sizeof *r->shape);
   AB_ALLOC(r->energy, (size_t)AB_BEAM_NKIND * (size_t)n_max);
   AB_ALLOC(r->kind, n_max);
   AB_ALLOC(r->order, n_max);
@@ -307,7 +325,13 @@ ab_status ab_modal_sym_create(ab_ctx *ctx, const ab_fem_matrix *M, const ab_fem_
     p->ncv = ncv;
     p->lworkl = ncv * (ncv + 8);
     AB_ALLOC(p->resid, n);
-    AB_ALLOC(p->V, (size_t)n * (size_t)ncv);
+    /* the Lanczos basis is written by ARPACK before it is read: no zeroing, huge pages */
+    p->V = ab_malloc(ctx, (size_t)n * (size_t)ncv * sizeof *p->V);
+    if (!p->V) {
+      st = AB_E_NOMEM;
+      goto cleanup;
+    }
+    advise_huge(p->V, (size_t)n * (size_t)ncv * sizeof *p->V);
     AB_ALLOC(p->workd, 3 * (size_t)n);
     AB_ALLOC(p->workl, p->lworkl);
     AB_ALLOC(p->d, ncv); /* dseupd writes the Ritz vectors straight into the result; the residuals use V */
