@@ -17,7 +17,7 @@
  * ARPACK iteration may run at a time in a process.
  * SPDX-License-Identifier: GPL-2.0-or-later */
 #define _POSIX_C_SOURCE 200809L
-#define _DEFAULT_SOURCE /* madvise's MADV_HUGEPAGE (Linux; a no-op elsewhere) */
+#define _DEFAULT_SOURCE /* madvise (Linux THP and prefault advice; a no-op elsewhere) */
 #include <arpack.h>
 #include <lapacke.h>
 #include <math.h>
@@ -28,14 +28,25 @@
 
 #include "modal/modal_impl.h"
 
-/* Large workspace touched for the first time by the first solve: ask for transparent huge pages
- * (Linux, THP in "madvise" mode) so that its first touch costs one fault per 2 MiB instead of one per
- * 4 KiB (on a VM each fault is several microseconds). Advisory only: ignored where unsupported. */
+/* Large workspace written in full by the first solve: advise transparent huge pages on its 2 MiB-aligned
+ * part and prefault it in one call (Linux MADV_HUGEPAGE, MADV_POPULATE_WRITE), so that its first touch
+ * does not cost one page fault per 4 KiB (several microseconds each on a VM). Advisory: errors ignored,
+ * a no-op elsewhere and below 2 MiB. (The same as fem's private ab_fem_prefault_.) */
 static void advise_huge(void *p, size_t bytes) {
+#if defined(MADV_HUGEPAGE) || defined(MADV_POPULATE_WRITE)
+  const uintptr_t huge = (uintptr_t)2 << 20, page = 4096;
+  uintptr_t a, e;
+  if (!p || bytes < huge) return;
 #ifdef MADV_HUGEPAGE
-  const uintptr_t huge = (uintptr_t)2 << 20;
-  uintptr_t a = ((uintptr_t)p + huge - 1) & ~(huge - 1), e = ((uintptr_t)p + bytes) & ~(huge - 1);
-  if (p && e > a) (void)madvise((void *)a, (size_t)(e - a), MADV_HUGEPAGE);
+  a = ((uintptr_t)p + huge - 1) & ~(huge - 1);
+  e = ((uintptr_t)p + bytes) & ~(huge - 1);
+  if (e > a) (void)madvise((void *)a, (size_t)(e - a), MADV_HUGEPAGE);
+#endif
+#ifdef MADV_POPULATE_WRITE
+  a = ((uintptr_t)p + page - 1) & ~(page - 1);
+  e = ((uintptr_t)p + bytes) & ~(page - 1);
+  if (e > a) (void)madvise((void *)a, (size_t)(e - a), MADV_POPULATE_WRITE);
+#endif
 #else
   (void)p;
   (void)bytes;
