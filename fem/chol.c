@@ -209,19 +209,19 @@ ab_status ab_fem_chol_analyze(ab_ctx *ctx, ab_fem_chol *ch, const ab_fem_matrix 
   }
   AB_ALLOC(ch->perm, A->n);
   memcpy(ch->perm, L0->Perm, (size_t)A->n * sizeof *ch->perm);
-  cholmod_free_factor(&L0, &ch->c);
   /* 2. permuted copy and value map */
   AB_TRY(build_permuted(ctx, ch, A));
   AB_ALLOC(ch->pb, A->n);
-  /* 3. symbolic factor of B in its own (natural) order */
-  ch->c.nmethods = 1;
-  ch->c.method[0].ordering = CHOLMOD_NATURAL;
-  ch->c.postorder = 0;
-  v = sym_view(ch->B, -1);
-  ch->L = cholmod_analyze(&v, &ch->c);
-  if (!ch->L) {
-    st = cholmod_failure(ctx, &ch->c, "the symbolic analysis");
-    goto cleanup;
+  /* 3. the symbolic factor of B in its own (natural) order is L0 itself: its column counts (and supernodes)
+   * are those of P A P^T already (CHOLMOD permutes them with the postorder it folds into Perm), so the
+   * ordering is only renamed (Perm = I, ordering natural: CHOLMOD then factorises B as given) instead of
+   * analysing B a second time */
+  {
+    int *Lp = L0->Perm;
+    for (int k = 0; k < A->n; k++) Lp[k] = k;
+    L0->ordering = CHOLMOD_NATURAL;
+    ch->L = L0;
+    L0 = NULL;
   }
   /* the input CHOLMOD factorises without a copy for a natural ordering */
   ch->stype = ch->L->is_super ? -1 : 1;
