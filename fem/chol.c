@@ -6,13 +6,15 @@
  *      elimination-tree postorder) on a zero-copy lower-triangle view of A;
  *   2. the object builds B = P A P^T (full symmetric storage, sorted columns) and the map from each
  *      entry of A to its place in B;
- *   3. B is analysed again with the natural ordering and no postorder, so L's ordering is natural.
+ *   3. the symbolic factor of step 1 is already B's (column counts and supernodes permuted with P):
+ *      its ordering is renamed natural (Perm = I), so L's ordering is natural without a second analysis.
  * factor (values, repeated): scatter A's values into B through the map (O(nnz), no allocation) and
  *   factorise B. With a natural ordering CHOLMOD uses the input as is when it is handed the view it
  *   prefers (lower triangle for the supernodal method, upper for the simplicial one): no permuted
  *   copy per factorisation. (The supernodal method still allocates a small update buffer per call
  *   inside CHOLMOD.)
- * solve: permute b, cholmod_solve2 with kept X/Y/E workspace, permute back: no allocation after the
+ * solve: permute b, the triangular solves (a simplicial LL' factor: CHOLMOD's single-column loops, in
+ *   place; supernodal: cholmod_solve2 with kept X/Y/E workspace), permute back: no allocation after the
  *   first solve.
  * LL' is forced (final_ll) so an indefinite matrix is always reported as not positive definite.
  * SPDX-License-Identifier: GPL-2.0-or-later */
