@@ -21,8 +21,8 @@
 #include <arpack.h>
 #include <lapacke.h>
 #include <math.h>
-#include <string.h>
 #include <stdint.h>
+#include <string.h>
 #include <sys/mman.h>
 #include <time.h>
 
@@ -678,8 +678,8 @@ static ab_status solve_arpack(ab_ctx *ctx, ab_modal_sym *s, double H, double Om2
   AB_CHECK(info == 0, info > 0 ? AB_E_NO_CONVERGENCE : AB_E_LIBRARY, "ARPACK dsaupd failed (info %d): %s", (int)info,
            arpack_info_text((int)info));
   /* Ritz vectors straight into the result (n_max >= nev columns of n) */
-  dseupd_c(1, "A", s->select, s->d, res->shape, n, res->stats.sigma, "G", n, "LM", s->nev, s->opts.tol, s->resid, s->ncv,
-           s->V, n, iparam, ipntr, s->workd, s->workl, s->lworkl, &info);
+  dseupd_c(1, "A", s->select, s->d, res->shape, n, res->stats.sigma, "G", n, "LM", s->nev, s->opts.tol, s->resid,
+           s->ncv, s->V, n, iparam, ipntr, s->workd, s->workl, s->lworkl, &info);
   AB_CHECK(info == 0, info == -14 ? AB_E_NO_CONVERGENCE : AB_E_LIBRARY, "ARPACK dseupd failed (info %d): %s", (int)info,
            arpack_info_text((int)info));
   nconv = iparam[4];
