@@ -13,9 +13,9 @@
  *   prefers (lower triangle for the supernodal method, upper for the simplicial one): no permuted
  *   copy per factorisation. (The supernodal method still allocates a small update buffer per call
  *   inside CHOLMOD.)
- * solve: permute b, the triangular solves (a simplicial LL' factor: CHOLMOD's single-column loops, in
- *   place; supernodal: cholmod_solve2 with kept X/Y/E workspace), permute back: no allocation after the
- *   first solve.
+ * solve: permute b, cholmod_solve2 with kept X/Y/E workspace, permute back: no allocation after the
+ *   first solve. (A hand-written in-place triangular solve saved 28 % of a solve's instructions on a
+ *   60k-DOF chain; it was taken out again: the house rule is CHOLMOD's own solves.)
  * LL' is forced (final_ll) so an indefinite matrix is always reported as not positive definite.
  * SPDX-License-Identifier: GPL-2.0-or-later */
 #include <cholmod.h>
@@ -289,27 +289,6 @@ cleanup:
 
 int ab_fem_chol_failed_column(const ab_fem_chol *ch) { return ch ? ch->failed_col : -1; }
 
-/* y = (L L^T)^{-1} y in place for a simplicial LL' factor in natural order: the single-column
- * loops of CHOLMOD's LL_lsolve_1 / LL_ltsolve_1 (t_cholmod_lsolve.c, t_cholmod_ltsolve.c), which
- * CHOLMOD itself takes for every column when the columns of L hold fewer than 4 entries (chain
- * patterns), without solve2's dense copies and dispatch. */
-static void simplicial_solve(const cholmod_factor *L, double *y) {
-  const int *Lp = L->p, *Li = L->i, *Lnz = L->nz, n = (int)L->n;
-  const double *Lx = L->x;
-  for (int j = 0; j < n; j++) {
-    const int p0 = Lp[j], pend = p0 + Lnz[j];
-    const double yj = y[j] / Lx[p0];
-    y[j] = yj;
-    for (int p = p0 + 1; p < pend; p++) y[Li[p]] -= Lx[p] * yj;
-  }
-  for (int j = n - 1; j >= 0; j--) {
-    const int p0 = Lp[j], pend = p0 + Lnz[j];
-    double yj = y[j];
-    for (int p = p0 + 1; p < pend; p++) yj -= Lx[p] * y[Li[p]];
-    y[j] = yj / Lx[p0];
-  }
-}
-
 ab_status ab_fem_chol_solve(ab_ctx *ctx, ab_fem_chol *ch, const double *b, double *x) {
   ab_status st = AB_OK;
   cholmod_dense B;
@@ -317,11 +296,6 @@ ab_status ab_fem_chol_solve(ab_ctx *ctx, ab_fem_chol *ch, const double *b, doubl
   AB_CHECK(ch != NULL && b != NULL && x != NULL, AB_E_USAGE, "ab_fem_chol_solve: bad arguments");
   AB_CHECK(ch->factored, AB_E_USAGE, "ab_fem_chol_solve: no valid factorisation (factor failed or was not called)");
   for (int k = 0; k < ch->n; k++) ch->pb[k] = b[ch->perm[k]];
-  if (!ch->L->is_super && ch->L->is_ll && ch->L->ordering == CHOLMOD_NATURAL && ch->L->xtype == CHOLMOD_REAL) {
-    simplicial_solve(ch->L, ch->pb);
-    for (int k = 0; k < ch->n; k++) x[ch->perm[k]] = ch->pb[k];
-    goto cleanup;
-  }
   memset(&B, 0, sizeof B);
   B.nrow = (size_t)ch->n;
   B.ncol = 1;
