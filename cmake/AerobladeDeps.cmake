@@ -105,5 +105,9 @@ else()
   message(FATAL_ERROR "libmatio not found: apt-get install libmatio-dev")
 endif()
 
+# --- zlib (the structural check of compressed MAT variables inflates them; libmatio needs it too) ----
+find_package(ZLIB REQUIRED)
+ab_import(zlib INCLUDES ${ZLIB_INCLUDE_DIRS} LIBS ${ZLIB_LIBRARIES})
+
 # --- gnuplot (plots are drawn by gnuplot, a run-time dependency) ---------------------------------
 find_program(AB_GNUPLOT gnuplot)

@@ -7,6 +7,7 @@
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <matio.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -234,14 +235,39 @@ static ab_status get_string(ab_ctx *ctx, const char *path, const char *name, con
            "%s: item '%s' must be a character string (got %s)", path, name, class_name(m));
   const size_t n = m->dims[0] * m->dims[1];
   AB_CHECK(n <= 65536, AB_E_INPUT, "%s: item '%s' is a string of %zu characters (corrupt?)", path, name, n);
-  AB_CHECK(
-      n == 0 || (m->data && (m->data_type == MAT_T_UTF8 || m->data_type == MAT_T_UINT8 || m->data_type == MAT_T_INT8) &&
-                 m->nbytes >= n),
-      AB_E_INPUT, "%s: item '%s': unsupported character encoding or no data", path, name);
-  *out = ab_calloc(ctx, n + 1, 1);
+  /* 8-bit codes (aeroblade, SciPy: UTF-8 bytes) or 16-bit ones (MATLAB and Octave -v6/-v7: UTF-16 code units of the
+   * Basic Multilingual Plane, turned back into UTF-8 here) */
+  const int wide = m->data_type == MAT_T_UINT16 || m->data_type == MAT_T_UTF16 || m->data_type == MAT_T_INT16;
+  AB_CHECK(n == 0 || (m->data && (m->data_type == MAT_T_UTF8 || m->data_type == MAT_T_UINT8 ||
+                                  m->data_type == MAT_T_INT8 || wide) &&
+                      m->nbytes >= (wide ? 2 * n : n)),
+           AB_E_INPUT, "%s: item '%s': unsupported character encoding or no data", path, name);
+  *out = ab_calloc(ctx, wide ? 3 * n + 1 : n + 1, 1);
   AB_CHECK(*out, AB_E_NOMEM, "out of memory");
-  if (n) memcpy(*out, m->data, n);
-  AB_CHECK(strlen(*out) == n, AB_E_INPUT, "%s: item '%s' contains a NUL character", path, name);
+  size_t len = n;
+  if (wide) {
+    const uint16_t *u = m->data;
+    unsigned char *o = (unsigned char *)*out;
+    len = 0;
+    for (size_t i = 0; i < n; i++) {
+      const unsigned c = u[i];
+      AB_CHECK(c < 0xD800 || c > 0xDFFF, AB_E_INPUT, "%s: item '%s': a character outside the Basic Multilingual Plane",
+               path, name);
+      if (c < 0x80) {
+        o[len++] = (unsigned char)c;
+      } else if (c < 0x800) {
+        o[len++] = (unsigned char)(0xC0 | c >> 6);
+        o[len++] = (unsigned char)(0x80 | (c & 0x3F));
+      } else {
+        o[len++] = (unsigned char)(0xE0 | c >> 12);
+        o[len++] = (unsigned char)(0x80 | (c >> 6 & 0x3F));
+        o[len++] = (unsigned char)(0x80 | (c & 0x3F));
+      }
+    }
+  } else if (n) {
+    memcpy(*out, m->data, n);
+  }
+  AB_CHECK(strlen(*out) == len, AB_E_INPUT, "%s: item '%s' contains a NUL character", path, name);
 cleanup:
   if (st != AB_OK) {
     ab_free(*out);

@@ -19,15 +19,18 @@
  *   - nesting at most 16 deep.
  * Reference: "MATLAB 7 MAT-File Format", The MathWorks, 2024 (Chapter 1: data element tags, small data
  * element format, miMATRIX subelements per array class).
+ * Compressed variables (miCOMPRESSED, MATLAB's default `save`, -v7) are inflated here with zlib (bounded:
+ * at most MAT5_MAX_INFLATE bytes) and their content checked the same way: it must be exactly one miMATRIX.
+ * aeroblade writes uncompressed files (spec/export-format.md), but an export re-saved by MATLAB loads.
  * Sparse, object, function and opaque classes are refused: an aeroblade export has none, and libmatio's
- * readers of them trust further counts. Compressed (miCOMPRESSED, MATLAB's default -v7) variables are
- * refused with a hint: the export is uncompressed, and checking a compressed one would mean inflating it here.
+ * readers of them trust further counts.
  * SPDX-License-Identifier: GPL-2.0-or-later */
 #define _POSIX_C_SOURCE 200809L
 #include <stdint.h>
 #include <stdio.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <zlib.h>
 
 #include "coupling/export_impl.h"
 
@@ -52,15 +55,18 @@ enum { MX_CELL = 1, MX_STRUCT = 2, MX_OBJECT = 3, MX_CHAR = 4, MX_SPARSE = 5, MX
 
 #define MAT5_MAX_DEPTH 16
 #define MAT5_MAX_RANK 32
-#define MAT5_MAX_FILE ((size_t)1 << 31) /* 2 GiB: far beyond any blade export */
+#define MAT5_MAX_FILE ((size_t)1 << 31)    /* 2 GiB: far beyond any blade export */
+#define MAT5_MAX_INFLATE ((size_t)1 << 30) /* 1 GiB: one inflated variable */
 
 typedef struct walk {
   ab_ctx *ctx;
   const char *path;
   const unsigned char *b;
   size_t n;
+  size_t top_n; /* size of the file (a compressed variable's walk has n = its inflated size) */
+  size_t zoff;  /* > 0: walking the inflated data of the compressed variable at this byte of the file */
   int swap;
-  char var[96]; /* "item 'name'" (or "top-level item N" before its name is read), for messages */
+  char var[192]; /* "item 'name'" (or "top-level item N" before its name is read), for messages */
 } walk;
 
 static uint32_t u32(const walk *w, size_t off) {
@@ -152,7 +158,10 @@ static ab_status matrix_body(walk *w, size_t p, size_t end, int depth) {
     name[len] = '\0';
     for (size_t k = 0; k < len; k++)
       if (name[k] < 32 || name[k] > 126) name[k] = '?';
-    snprintf(w->var, sizeof w->var, "item '%s'", name);
+    if (w->zoff)
+      snprintf(w->var, sizeof w->var, "item '%s' (compressed at byte %zu; offsets in its inflated data)", name, w->zoff);
+    else
+      snprintf(w->var, sizeof w->var, "item '%s'", name);
   }
   size_t count = 1;
   for (size_t k = 0; k < dm.nbytes / 4; k++) {
@@ -234,16 +243,71 @@ cleanup:
   return st;
 }
 
+static ab_status matrix(walk *w, size_t off, size_t end, int depth, elem *out);
+
+/* A top-level miCOMPRESSED element: its zlib stream inflated (bounded) must hold exactly one miMATRIX, checked
+ * like an uncompressed one (counts bounded by the inflated size). */
+static ab_status compressed(walk *w, size_t off, const elem *el) {
+  ab_status st = AB_OK;
+  ab_ctx *ctx = w->ctx;
+  unsigned char *buf = NULL;
+  size_t cap = 4 * el->nbytes + 4096, n = 0;
+  int zinit = 0, zrc = Z_OK;
+  z_stream zs;
+  memset(&zs, 0, sizeof zs);
+  AB_CHECK(el->nbytes <= UINT32_MAX, AB_E_INPUT, "%s: compressed MAT variable at byte %zu is too large", w->path, off);
+  AB_CHECK(inflateInit(&zs) == Z_OK, AB_E_NOMEM, "out of memory (zlib)");
+  zinit = 1;
+  zs.next_in = (unsigned char *)(w->b + el->data);
+  zs.avail_in = (uInt)el->nbytes;
+  buf = ab_malloc(ctx, cap);
+  AB_CHECK(buf, AB_E_NOMEM, "out of memory");
+  while (zrc != Z_STREAM_END) {
+    if (n == cap) {
+      AB_CHECK(cap < MAT5_MAX_INFLATE, AB_E_INPUT,
+               "%s: corrupt MAT file: the compressed variable at byte %zu inflates to more than %zu bytes", w->path, off,
+               (size_t)MAT5_MAX_INFLATE);
+      cap = cap * 2 < MAT5_MAX_INFLATE ? cap * 2 : MAT5_MAX_INFLATE;
+      unsigned char *nb = ab_realloc(ctx, buf, cap);
+      AB_CHECK(nb, AB_E_NOMEM, "out of memory");
+      buf = nb;
+    }
+    zs.next_out = buf + n;
+    zs.avail_out = (uInt)(cap - n);
+    zrc = inflate(&zs, Z_NO_FLUSH);
+    n = cap - zs.avail_out;
+    AB_CHECK(zrc == Z_OK || zrc == Z_STREAM_END || (zrc == Z_BUF_ERROR && n == cap), AB_E_INPUT,
+             "%s: corrupt MAT file: the compressed variable at byte %zu does not inflate (zlib: %s)", w->path, off,
+             zrc == Z_BUF_ERROR ? "truncated stream" : zs.msg ? zs.msg : "error");
+  }
+  {
+    walk iw = *w;
+    elem m;
+    iw.b = buf;
+    iw.n = n;
+    iw.zoff = off;
+    snprintf(iw.var, sizeof iw.var, "the compressed item at byte %zu (offsets in its inflated data)", off);
+    AB_TRY(matrix(&iw, 0, n, 0, &m));
+    AB_CHECK(m.next >= n, AB_E_INPUT,
+             "%s: corrupt MAT file: the compressed variable at byte %zu holds more than one item (%zu of %zu bytes used)",
+             w->path, off, m.next, n);
+  }
+cleanup:
+  if (zinit) inflateEnd(&zs);
+  ab_free(buf);
+  return st;
+}
+
 /* One miMATRIX element at off (empty ones, 0 bytes, are allowed below the top level). */
 static ab_status matrix(walk *w, size_t off, size_t end, int depth, elem *out) {
-  ab_ctx *ctx = w->ctx;
   ab_status st = AB_OK;
+  ab_ctx *ctx = w->ctx;
   AB_TRY(tag(w, off, end, depth ? "a struct field or cell element" : "the tag", out));
-  if (depth == 0 && out->type == MI_COMPRESSED)
-    AB_CHECK(0, AB_E_INPUT,
-             "%s: compressed MAT variable at byte %zu: aeroblade reads uncompressed MAT v5 files (as `aeroblade "
-             "export` writes them; from MATLAB: save -v6)",
-             w->path, off);
+  if (depth == 0 && out->type == MI_COMPRESSED && w->n == w->top_n) {
+    out->next = out->data + out->nbytes; /* compressed elements are not padded to 8 bytes */
+    AB_TRY(compressed(w, off, out));
+    goto cleanup;
+  }
   AB_CHECK(out->type == MI_MATRIX && out->data + out->nbytes <= end, AB_E_INPUT,
            "%s: corrupt MAT file: %s at byte %zu is of data type %u, expected miMATRIX (14)", w->path,
            depth ? "a struct field or cell element" : "a top-level item", off, (unsigned)out->type);
@@ -256,7 +320,7 @@ cleanup:
 
 ab_status ab_exp_mat5_check_buffer(ab_ctx *ctx, const char *path, const unsigned char *b, size_t n) {
   ab_status st = AB_OK;
-  walk w = {ctx, path, b, n, 0, ""};
+  walk w = {ctx, path, b, n, n, 0, 0, ""};
   AB_CHECK(n >= 128, AB_E_INPUT, "%s: not a MAT file: %zu bytes, shorter than the 128-byte MAT header (truncated?)", path,
            n);
   const uint16_t host = 1;

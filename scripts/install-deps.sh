@@ -5,7 +5,7 @@
 # the exports in tests), valgrind (memcheck stage).
 set -e
 PKGS="build-essential cmake pkg-config gfortran libsuitesparse-dev libarpack2-dev liblapacke-dev libopenblas-dev \
-libfyaml-dev libcjson-dev libmatio-dev gnuplot-nox python3 python3-numpy python3-scipy octave octave-control valgrind"
+libfyaml-dev libcjson-dev libmatio-dev zlib1g-dev gnuplot-nox python3 python3-numpy python3-scipy octave octave-control valgrind"
 SUDO=""
 [ "$(id -u)" -eq 0 ] || SUDO="sudo"
 missing=""

@@ -7,8 +7,10 @@ crash", issue 8 fuzz findings in tests/reliability/crashers/).
    uncompressed; different element layout from libmatio's: no small-element field-name length, its own
    padding), alone and with extra items of every numeric class, complex, logical, char matrices, 3-D
    arrays, empty and nested cells and structs; the runtime then flies exactly the same hub loads.
-2. What it refuses, each with its exact message and no output file: compressed variables (SciPy
-   do_compression=True, MATLAB's -v7 default), a v7.3 (HDF5) header, no endian indicator, a short header,
+   Compressed variables (SciPy do_compression=True, MATLAB's default save) are inflated and checked alike:
+   the compressed re-save flies the same hub loads.
+2. What it refuses, each with its exact message and no output file: a v7.3 (HDF5) header, no endian
+   indicator, a short header, corrupt compressed items (cut or corrupt zlib streams, absurd dimensions inside),
    and element-level corruptions made by patching one field of the export found by this file's own walk
    of the format (MATLAB 7 MAT-File Format, The MathWorks: tags, small data elements, miMATRIX subelements).
 3. Random single-field corruptions of every element tag and dimension (fixed seed): exit 1, or exit 0 with the
@@ -96,8 +98,10 @@ def refused(path, needle, what):
           "%s: exit 1, no CSV, message %r (got rc %d: %s)" % (what, needle, rc, err.strip()))
 
 
+# compressed variables (MATLAB's default save, SciPy do_compression=True) are inflated and checked the same way
 sio.savemat("scipy_z.mat", items, format="5", do_compression=True)
-refused("scipy_z.mat", "compressed MAT variable at byte 128: aeroblade reads uncompressed MAT v5 files", "compressed")
+rc, err, have = demo("scipy_z.mat")
+check(rc == 0 and have and body("out.csv") == ref, "SciPy compressed re-save flies the same hub loads: rc %d %s" % (rc, err))
 
 
 def patched(name, data, needle, what):
@@ -216,9 +220,34 @@ if ("airfoils.name", "data") in by:  # found by the random loop below under Leak
     nul = bytearray(good)
     nul[e["off"] + 8] = 0
     cases.append(("nul", bytes(nul), "item 'airfoils.name' contains a NUL character", "a NUL inside an airfoil name"))
+# compressed corruptions: the check inflates (zlib) and walks the inflated item
+import zlib
+zb = open("scipy_z.mat", "rb").read()
+z0 = 128
+zn = struct.unpack_from("<I", zb, z0 + 4)[0]
+cases.append(("z_trunc", zb[:z0 + 8] + zb[z0 + 8:z0 + 8 + zn // 2] + zb[z0 + 8 + zn:],
+              "corrupt MAT file: the compressed variable at byte 128 does not inflate (zlib: ",
+              "a compressed item whose zlib stream is cut in half"))
+zbad = bytearray(zb)
+zbad[z0 + 8 + 2] ^= 0xFF
+cases.append(("z_flip", bytes(zbad), "corrupt MAT file: the compressed variable at byte 128 does not inflate (zlib: ",
+              "a compressed item with a corrupt deflate stream"))
+if ("Ke", "dims") in by:  # Ke with absurd dimensions, then compressed: refused after inflating
+    ke = by[("Ke", "matrix")]
+    raw = bytearray(good[ke["off"]:ke["off"] + 8 + ke["nbytes"]])
+    d = by[("Ke", "dims")]["off"] - ke["off"] + 8
+    struct.pack_into("<ii", raw, d, 0x7FFFFFFF, 0x7FFFFFFF)
+    comp = zlib.compress(bytes(raw))
+    cases.append(("z_huge", good[:128] + struct.pack("<II", 15, len(comp)) + comp,
+                  "corrupt MAT file: item 'Ke' (compressed at byte 128; offsets in its inflated data) declares more "
+                  "elements than the file", "absurd dimensions inside a compressed item"))
+    bomb = zlib.compress(bytes(raw[:8]) + b"\0" * (1 << 24))  # 16 MiB of zeros after Ke's tag: not one clean item
+    cases.append(("z_extra", good[:128] + struct.pack("<II", 15, len(bomb)) + bomb,
+                  "corrupt MAT file: array flags of the compressed item at byte 128 (offsets in its inflated data) at byte 8",
+                  "a compressed item inflating to an item plus 16 MiB of zeros"))
 for name, data, needle, what in cases:
     patched(name + ".mat", data, needle, what)
-check(len(cases) == 9, "all 9 element-level cases built (%d)" % len(cases))
+check(len(cases) == 13, "all 13 element-level cases built (%d)" % len(cases))
 
 # truncated at every element boundary the walk found (sampled): never a crash, always exit 1
 offs = sorted({e["off"] for e in els})

@@ -13,6 +13,7 @@ import scipy.io as sio
 
 ap = argparse.ArgumentParser()
 ap.add_argument("--cli", required=True)
+ap.add_argument("--demo", required=True)
 ap.add_argument("--examples", required=True)
 ap.add_argument("--work", required=True)
 args = ap.parse_args()
@@ -99,6 +100,25 @@ for i, W in enumerate(omegas):
     check(np.max(np.abs(rel)) <= 5e-3 and np.min(rel) >= -1e-9,
           "Octave K(%.1f omega_ref): lowest 7 within 0.5 %% of a full solve and above it (max %.3g, min %.3g)"
           % (omegas[i] / W0, np.max(np.abs(rel)), np.min(rel)))
+# the export loaded by Octave and saved again, uncompressed (-v6) and compressed (-v7, Octave's zlib; char data as
+# 16-bit codes): the runtime loads both and flies the very same hub loads as from the original
+r = subprocess.run([octave, "--no-gui", "--norc", "--eval",
+                    "d = load('ghm.mat'); save('-v6', 'oct_v6.mat', '-struct', 'd'); "
+                    "save('-v7', 'oct_v7.mat', '-struct', 'd'); disp('saved')"], capture_output=True, text=True, timeout=300)
+check("saved" in r.stdout, "Octave re-saves the export as -v6 and -v7: %s" % r.stderr.strip()[-200:])
+
+
+def fly(path, csv):
+    p = subprocess.run([args.demo, path, csv], capture_output=True, text=True, timeout=300)
+    if p.returncode != 0 or not os.path.exists(csv):
+        return "rc %d: %s" % (p.returncode, p.stderr.strip()[-300:])
+    return open(csv).read().split("\n", 1)[1]  # without the first comment line (it names the input file)
+
+
+ref = fly("ghm.mat", "fly_ref.csv")
+for v in ("v6", "v7"):
+    got = fly("oct_%s.mat" % v, "fly_%s.csv" % v)
+    check(got == ref and not got.startswith("rc "), "Octave -%s re-save flies bit-identical hub loads (%s)" % (v, got[:200] if got != ref else "same"))
 sysl = out.get("sys", ["none"])
 check(sysl[0] == "ss" and float(sysl[1]) <= 1e-12,
       "ss(A, B, C, D) built by load_aeroblade (Octave control package), poles = eig(A): %s" % " ".join(sysl))
