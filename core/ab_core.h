@@ -192,6 +192,10 @@ typedef struct ab_vec {
 ab_status ab_vec_push(ab_ctx *ctx, ab_vec *v, double x);
 void ab_vec_clear(ab_vec *v);
 
+/* Advise transparent huge pages for, and prefault, a large block the caller will write in full (Linux madvise
+ * MADV_HUGEPAGE / MADV_POPULATE_WRITE; advisory, a no-op elsewhere and below 2 MiB). core/prefault.c */
+void ab_prefault(void *p, size_t bytes);
+
 /* Write a file atomically: the content is produced into `path.tmp.XXXXXX` by the caller through
  * ab_atomic_file_open()/ab_atomic_file_commit(); on failure ab_atomic_file_abort() removes it.
  * Nothing partial ever appears under `path`. */

@@ -155,7 +155,7 @@ static ab_status build_permuted(ab_ctx *ctx, ab_fem_chol *ch, const ab_fem_matri
   AB_ALLOC(pinv, n);
   AB_ALLOC(buf, n);
   AB_ALLOC(ch->vmap, A->nnz);
-  ab_fem_prefault_(ch->vmap, A->nnz * sizeof *ch->vmap);
+  ab_prefault(ch->vmap, A->nnz * sizeof *ch->vmap);
   AB_TRY(ab_fem_matrix_alloc_(ctx, n, A->nnz, &B));
   for (int k = 0; k < n; k++) pinv[ch->perm[k]] = k;
   B->colptr[0] = 0;

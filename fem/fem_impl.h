@@ -37,11 +37,6 @@ struct ab_fem_matrix {
 /* Allocate an n x n matrix with room for nnz entries (colptr zeroed). */
 ab_status ab_fem_matrix_alloc_(ab_ctx *ctx, int n, size_t nnz, ab_fem_matrix **A);
 
-/* For a large block about to be written in full: advise transparent huge pages on its 2 MiB-aligned part and
- * prefault it in one call (Linux MADV_HUGEPAGE, MADV_POPULATE_WRITE; advisory, errors ignored, a no-op
- * elsewhere and below 2 MiB). First touch by single page faults costs several microseconds per 4 KiB on a VM. */
-void ab_fem_prefault_(void *p, size_t bytes);
-
 /* Monotonic wall clock in seconds (timing statistics). */
 double ab_fem_clock_(void);
 

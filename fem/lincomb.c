@@ -64,7 +64,7 @@ ab_status ab_fem_lincomb_create(ab_ctx *ctx, int nterms, const ab_fem_matrix *co
       l->out->rowind = A[0]->rowind;
       l->out->pattern_of = A[0]->pattern_of ? A[0]->pattern_of : A[0];
       AB_ALLOC(l->out->val, A[0]->nnz);
-      ab_fem_prefault_(l->out->val, A[0]->nnz * sizeof *l->out->val);
+      ab_prefault(l->out->val, A[0]->nnz * sizeof *l->out->val);
       l->shared = 1;
       *lc = l;
       l = NULL;

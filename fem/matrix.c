@@ -2,36 +2,13 @@
  * duplicates summed, symmetric matrices stored with both triangles), products, norms, Matrix Market.
  * SPDX-License-Identifier: GPL-2.0-or-later */
 #define _POSIX_C_SOURCE 200809L
-#define _DEFAULT_SOURCE /* madvise (Linux THP and prefault advice; a no-op elsewhere) */
 #include <math.h>
-#include <stdint.h>
 #include <stdio.h>
 #include <string.h>
-#include <sys/mman.h>
 #include <time.h>
 
 #include "fem/fem_impl.h"
 
-void ab_fem_prefault_(void *p, size_t bytes) {
-#if defined(MADV_HUGEPAGE) || defined(MADV_POPULATE_WRITE)
-  const uintptr_t huge = (uintptr_t)2 << 20, page = 4096;
-  uintptr_t a, e;
-  if (!p || bytes < huge) return;
-#ifdef MADV_HUGEPAGE
-  a = ((uintptr_t)p + huge - 1) & ~(huge - 1);
-  e = ((uintptr_t)p + bytes) & ~(huge - 1);
-  if (e > a) (void)madvise((void *)a, (size_t)(e - a), MADV_HUGEPAGE);
-#endif
-#ifdef MADV_POPULATE_WRITE
-  a = ((uintptr_t)p + page - 1) & ~(page - 1);
-  e = ((uintptr_t)p + bytes) & ~(page - 1);
-  if (e > a) (void)madvise((void *)a, (size_t)(e - a), MADV_POPULATE_WRITE);
-#endif
-#else
-  (void)p;
-  (void)bytes;
-#endif
-}
 
 double ab_fem_clock_(void) {
   struct timespec ts;
@@ -51,8 +28,8 @@ ab_status ab_fem_matrix_alloc_(ab_ctx *ctx, int n, size_t nnz, ab_fem_matrix **A
   AB_ALLOC(m->colptr, (size_t)n + 1);
   AB_ALLOC(m->rowind, nnz);
   AB_ALLOC(m->val, nnz);
-  ab_fem_prefault_(m->rowind, nnz * sizeof *m->rowind); /* the callers write every entry */
-  ab_fem_prefault_(m->val, nnz * sizeof *m->val);
+  ab_prefault(m->rowind, nnz * sizeof *m->rowind); /* the callers write every entry */
+  ab_prefault(m->val, nnz * sizeof *m->val);
   *A = m;
   m = NULL;
 cleanup:
@@ -305,7 +282,7 @@ ab_status ab_fem_matrix_copy_nonzero_union(ab_ctx *ctx, int k, const ab_fem_matr
         B[i]->rowind = B[0]->rowind;
         B[i]->pattern_of = B[0];
         AB_ALLOC(B[i]->val, nz);
-        ab_fem_prefault_(B[i]->val, nz * sizeof *B[i]->val);
+        ab_prefault(B[i]->val, nz * sizeof *B[i]->val);
       }
       nz = 0;
       for (int c = 0; c < n; c++) {

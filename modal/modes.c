@@ -17,41 +17,14 @@
  * ARPACK iteration may run at a time in a process.
  * SPDX-License-Identifier: GPL-2.0-or-later */
 #define _POSIX_C_SOURCE 200809L
-#define _DEFAULT_SOURCE /* madvise (Linux THP and prefault advice; a no-op elsewhere) */
 #include <arpack.h>
 #include <lapacke.h>
 #include <math.h>
-#include <stdint.h>
 #include <string.h>
-#include <sys/mman.h>
 #include <time.h>
 
 #include "modal/modal_impl.h"
 
-/* Large workspace written in full by the first solve: advise transparent huge pages on its 2 MiB-aligned
- * part and prefault it in one call (Linux MADV_HUGEPAGE, MADV_POPULATE_WRITE), so that its first touch
- * does not cost one page fault per 4 KiB (several microseconds each on a VM). Advisory: errors ignored,
- * a no-op elsewhere and below 2 MiB. (The same as fem's private ab_fem_prefault_.) */
-static void advise_huge(void *p, size_t bytes) {
-#if defined(MADV_HUGEPAGE) || defined(MADV_POPULATE_WRITE)
-  const uintptr_t huge = (uintptr_t)2 << 20, page = 4096;
-  uintptr_t a, e;
-  if (!p || bytes < huge) return;
-#ifdef MADV_HUGEPAGE
-  a = ((uintptr_t)p + huge - 1) & ~(huge - 1);
-  e = ((uintptr_t)p + bytes) & ~(huge - 1);
-  if (e > a) (void)madvise((void *)a, (size_t)(e - a), MADV_HUGEPAGE);
-#endif
-#ifdef MADV_POPULATE_WRITE
-  a = ((uintptr_t)p + page - 1) & ~(page - 1);
-  e = ((uintptr_t)p + bytes) & ~(page - 1);
-  if (e > a) (void)madvise((void *)a, (size_t)(e - a), MADV_POPULATE_WRITE);
-#endif
-#else
-  (void)p;
-  (void)bytes;
-#endif
-}
 
 static double now(void) {
   struct timespec ts;
@@ -92,7 +65,7 @@ ab_status ab_modal_result_create(ab_ctx *ctx, int n_dof, int n_max, ab_modal_res
   AB_ALLOC(r->omega, n_max);
   AB_ALLOC(r->zeta, n_max);
   AB_ALLOC(r->shape, (size_t)n_dof * (size_t)n_max);
-  advise_huge(r->shape, (size_t)n_dof * (size_t)n_max * sizeof *r->shape);
+  ab_prefault(r->shape, (size_t)n_dof * (size_t)n_max * sizeof *r->shape);
   AB_ALLOC(r->energy, (size_t)AB_BEAM_NKIND * (size_t)n_max);
   AB_ALLOC(r->kind, n_max);
   AB_ALLOC(r->order, n_max);
@@ -342,7 +315,7 @@ ab_status ab_modal_sym_create(ab_ctx *ctx, const ab_fem_matrix *M, const ab_fem_
       st = AB_E_NOMEM;
       goto cleanup;
     }
-    advise_huge(p->V, (size_t)n * (size_t)ncv * sizeof *p->V);
+    ab_prefault(p->V, (size_t)n * (size_t)ncv * sizeof *p->V);
     AB_ALLOC(p->workd, 3 * (size_t)n);
     AB_ALLOC(p->workl, p->lworkl);
     AB_ALLOC(p->d, ncv); /* dseupd writes the Ritz vectors straight into the result; the residuals use V */
