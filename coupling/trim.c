@@ -2,6 +2,7 @@
  * cyclic for CT with zero first-harmonic flapping). Newton with a finite-difference Jacobian, then
  * Broyden's rank-one updates (Broyden 1965, "good" update).
  * SPDX-License-Identifier: GPL-2.0-or-later */
+#include <lapacke.h>
 #include <math.h>
 #include <string.h>
 
@@ -43,36 +44,14 @@ cleanup:
   return st;
 }
 
-/* Solve the nx x nx system A d = b (row-major A, copied), Gaussian elimination with pivoting. */
+/* Solve the nx x nx system A d = b (row-major A, copied; nx <= 3) with LAPACK's dgesv (LU, partial pivoting).
+ * Returns non-zero when A is singular. */
 static int solve_small(int nx, const double *A_in, const double *b_in, double *d) {
-  double A[9], b[3];
+  double A[9];
+  lapack_int ipiv[3];
   memcpy(A, A_in, (size_t)(nx * nx) * sizeof *A);
-  memcpy(b, b_in, (size_t)nx * sizeof *b);
-  for (int c = 0; c < nx; c++) {
-    int p = c;
-    for (int i = c + 1; i < nx; i++)
-      if (fabs(A[i * nx + c]) > fabs(A[p * nx + c])) p = i;
-    if (!(fabs(A[p * nx + c]) > 0.0)) return 1;
-    for (int j = 0; j < nx; j++) {
-      double t = A[c * nx + j];
-      A[c * nx + j] = A[p * nx + j];
-      A[p * nx + j] = t;
-    }
-    double t = b[c];
-    b[c] = b[p];
-    b[p] = t;
-    for (int i = c + 1; i < nx; i++) {
-      const double f = A[i * nx + c] / A[c * nx + c];
-      for (int j = c; j < nx; j++) A[i * nx + j] -= f * A[c * nx + j];
-      b[i] -= f * b[c];
-    }
-  }
-  for (int i = nx - 1; i >= 0; i--) {
-    double s = b[i];
-    for (int j = i + 1; j < nx; j++) s -= A[i * nx + j] * d[j];
-    d[i] = s / A[i * nx + i];
-  }
-  return 0;
+  memcpy(d, b_in, (size_t)nx * sizeof *d);
+  return LAPACKE_dgesv_work(LAPACK_ROW_MAJOR, nx, 1, A, nx, ipiv, d, 1) != 0;
 }
 
 static double scaled_norm(int nx, const double *res, const ab_coupling_trim_opts *o) {
