@@ -143,7 +143,7 @@ int ab_cli_modes(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
   }
   if (ab_cli_unused(ctx, a)) goto cleanup;
   AB_TRY(ab_cli_check_torsion_inertia(ctx, model));
-  AB_TRY(ab_cli_damping_from_model(ctx, model, &damp, &damped));
+  AB_TRY(ab_modal_damping_from_model(ctx, model, &damp, &damped));
 
   AB_TRY(ab_beam_create(ctx, model, &so.beam, &beam));
   if (c->dump_dir) AB_TRY(ab_cli_dump_matrices(ctx, beam, ab_cli_out_path(c, c->dump_dir, buf, sizeof buf)));

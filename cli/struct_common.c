@@ -129,28 +129,6 @@ void *ab_cli_mode_json(int n, const char *label, int kind, double omega, double 
   return o;
 }
 
-ab_status ab_cli_damping_from_model(ab_ctx *ctx, const ab_input_model *m, ab_modal_damping *d, int *damped) {
-  const ab_input_damping *in = &m->structure.damping;
-  ab_modal_damping_default(d);
-  d->factor = m->structure.f_damping;
-  *damped = 0;
-  if (in->model == AB_INPUT_DAMPING_MODAL && in->n_ratio > 0) {
-    d->n_zeta = in->n_ratio;
-    d->zeta = in->ratio;
-    *damped = 1;
-  } else if (in->model == AB_INPUT_DAMPING_RAYLEIGH) {
-    if (in->rayleigh_from_pairs) {
-      ab_status st = ab_modal_rayleigh_from_pairs(ctx, in->f1, in->zeta1, in->f2, in->zeta2, &d->eta, &d->lambda);
-      if (st != AB_OK) return st;
-    } else {
-      d->eta = in->eta;
-      d->lambda = in->lambda;
-    }
-    *damped = d->eta != 0 || d->lambda != 0;
-  }
-  return AB_OK;
-}
-
 ab_status ab_cli_sweep(ab_ctx *ctx, const ab_cli_common *c, const ab_input_model *m, const ab_cli_struct_opts *so,
                        int n_modes, int np, const double *H, const double *Omega, ab_beam **beam, ab_modal_sweep **sw,
                        ab_modal_sweep_opts *swo) {

@@ -21,10 +21,6 @@ ab_status ab_cli_check_torsion_inertia(ab_ctx *ctx, const ab_input_model *m);
 /* --dump-matrices DIR: M.mtx, Ke.mtx, Komega.mtx, G.mtx (C.mtx when damping exists). */
 ab_status ab_cli_dump_matrices(ab_ctx *ctx, const ab_beam *b, const char *dir);
 const char *ab_cli_kind_name(int kind);
-/* Structural damping of the model (structure.damping, factors.damping) for the gyroscopic/damped solve.
- * *damped = 1 when the model has any structural damping. The zeta pointer in *d borrows the model. */
-struct ab_modal_damping;
-ab_status ab_cli_damping_from_model(ab_ctx *ctx, const ab_input_model *m, struct ab_modal_damping *d, int *damped);
 /* One mode as a cJSON object (spec/cli.md "modes" entry); energy has AB_BEAM_NKIND fractions; residual < 0 omitted. */
 void *ab_cli_mode_json(int n, const char *label, int kind, double omega, double zeta, const double *energy, double Omega,
                        double residual);

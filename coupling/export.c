@@ -457,25 +457,6 @@ static ab_status set_str(ab_ctx *ctx, ab_exp *e, int k, const char *s) {
   return e->str[k] ? AB_OK : AB_E_NOMEM;
 }
 
-/* Structural damping of the model for the first-order solve (as `modes --coriolis`). */
-static ab_status model_damping(ab_ctx *ctx, const ab_input_model *m, ab_modal_damping *d) {
-  ab_status st = AB_OK;
-  const ab_input_damping *in = &m->structure.damping;
-  ab_modal_damping_default(d);
-  d->factor = m->structure.f_damping;
-  if (in->model == AB_INPUT_DAMPING_MODAL && in->n_ratio > 0) {
-    d->n_zeta = in->n_ratio;
-    d->zeta = in->ratio;
-  } else if (in->model == AB_INPUT_DAMPING_RAYLEIGH) {
-    if (in->rayleigh_from_pairs)
-      AB_TRY(ab_modal_rayleigh_from_pairs(ctx, in->f1, in->zeta1, in->f2, in->zeta2, &d->eta, &d->lambda));
-    else
-      d->eta = in->eta, d->lambda = in->lambda;
-  }
-cleanup:
-  return st;
-}
-
 static ab_status copy_table(ab_ctx *ctx, const ab_input_c81_block *b, ab_exp_table *t) {
   ab_status st = AB_OK;
   t->n_alpha = b->n_alpha;
@@ -612,7 +593,7 @@ ab_status ab_exp_build(ab_ctx *ctx, const ab_input_model *model, const ab_coupli
     ab_modal_damping dp;
     ab_modal_opts_default(&mo);
     mo.n_modes = n;
-    AB_TRY(model_damping(ctx, model, &dp));
+    AB_TRY(ab_modal_damping_from_model(ctx, model, &dp, NULL)); /* as `modes --coriolis` */
     AB_TRY(ab_modal_gyro_create(ctx, ab_beam_M(beam), ab_beam_Ke(beam), ab_beam_Komega(beam), ab_beam_G(beam),
                                 ab_beam_C(beam), &mo, &gyro));
     AB_TRY(ab_modal_result_create(ctx, ab_beam_n_dof(beam), n, &gres));

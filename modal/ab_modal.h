@@ -186,6 +186,9 @@ void ab_modal_damping_default(ab_modal_damping *d);
 /* eta, lambda from two (frequency [Hz], ratio) pairs: zeta(omega) = eta/(2 omega) + lambda omega/2 (seed 004 eq 6). */
 ab_status ab_modal_rayleigh_from_pairs(ab_ctx *ctx, double f1, double zeta1, double f2, double zeta2, double *eta,
                                        double *lambda);
+/* The model's structural damping (structure.damping, factors.damping) for the gyroscopic/damped solve. *damped (may be
+ * NULL) = 1 when the model has any. d->zeta borrows the model. */
+ab_status ab_modal_damping_from_model(ab_ctx *ctx, const ab_input_model *m, ab_modal_damping *d, int *damped);
 
 typedef struct ab_modal_gyro ab_modal_gyro;
 /* C may be NULL (no discrete dampers). The matrices must outlive the solver. */

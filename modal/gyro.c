@@ -67,6 +67,29 @@ ab_status ab_modal_rayleigh_from_pairs(ab_ctx *ctx, double f1, double zeta1, dou
   return AB_OK;
 }
 
+ab_status ab_modal_damping_from_model(ab_ctx *ctx, const ab_input_model *m, ab_modal_damping *d, int *damped) {
+  const ab_input_damping *in = &m->structure.damping;
+  int any = 0;
+  ab_modal_damping_default(d);
+  d->factor = m->structure.f_damping;
+  if (in->model == AB_INPUT_DAMPING_MODAL && in->n_ratio > 0) {
+    d->n_zeta = in->n_ratio;
+    d->zeta = in->ratio;
+    any = 1;
+  } else if (in->model == AB_INPUT_DAMPING_RAYLEIGH) {
+    if (in->rayleigh_from_pairs) {
+      const ab_status st = ab_modal_rayleigh_from_pairs(ctx, in->f1, in->zeta1, in->f2, in->zeta2, &d->eta, &d->lambda);
+      if (st != AB_OK) return st;
+    } else {
+      d->eta = in->eta;
+      d->lambda = in->lambda;
+    }
+    any = d->eta != 0 || d->lambda != 0;
+  }
+  if (damped) *damped = any;
+  return AB_OK;
+}
+
 void ab_modal_gyro_destroy(ab_modal_gyro **gp) {
   ab_modal_gyro *g;
   if (!gp || !*gp) return;
