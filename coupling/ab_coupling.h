@@ -35,19 +35,30 @@ extern "C" {
 #define AB_COUPLING_MAX_BLADES 16
 #define AB_COUPLING_MAX_INFLOW 64
 
-/* Time integrators: classical RK4 (4 evaluations per step), or the fourth-order Adams-Bashforth-Moulton
- * predictor-corrector in PECE mode (2 evaluations per step, RK4 starter). Its history restarts after a change of
- * state (state_set, init), of the system (set_H, set_omega, set_aero) or on ab_coupling_rotor_restart; what a
- * change of a sampled input (set_controls, set_hub, set_flight) does is ab_coupling_opts.input_history. */
-/* AB_COUPLING_AUTO: ABM4 when every kept mode, with its diagonal damping ratio, lies inside the ABM4-PECE
- * stability region at the step (h (-zeta omega +- i omega) gives all roots of the characteristic quartic inside
- * the unit circle), RK4 otherwise (undamped or too-high modes: ABM4 amplifies undamped oscillations slightly). */
+/* Time integrators.
+ *   ETD     (default, also what AUTO means) exponential Adams-Bashforth of order 4: per blade the linear structural
+ *           system (modal mass, stiffness, damping and Coriolis at the current Omega and H) is propagated exactly by
+ *           its matrix exponential, the aerodynamic and hub forcing by the cubic through its last four values;
+ *           one evaluation per step, stable for every kept mode whatever its frequency (coupling/README.md,
+ *           docs/theory.md). The inflow states, which have no linear part there, take the AB4 weights. History
+ *           started by ETDRK4 steps.
+ *   ETDRK4  the exponential Runge-Kutta scheme of Cox & Matthews (J. Comput. Phys. 176, 2002): order 4, one-step,
+ *           4 evaluations per step; the starter of ETD and the map of the periodic shooting.
+ *   RK4     classical Runge-Kutta (4 evaluations per step), ABM4 the Adams-Bashforth-Moulton predictor-corrector
+ *           (PECE, 2 evaluations, RK4 starter). Explicit: stable only while every eigenvalue s of the linear modal
+ *           system has h s in the method's stability region; create, set_omega and set_H check it and refuse
+ *           (AB_E_USAGE naming the mode, its per-rev frequency and the largest stable dpsi) otherwise.
+ * The multistep history (ETD, ABM4) restarts after a change of state (state_set, init), of the system (set_H,
+ * set_omega, set_aero) or on ab_coupling_rotor_restart; what a change of a sampled input (set_controls, set_hub,
+ * set_flight) does is ab_coupling_opts.input_history. */
 typedef enum ab_coupling_integrator {
   AB_COUPLING_RK4 = 0,
   AB_COUPLING_ABM4 = 1,
-  AB_COUPLING_AUTO = 2
+  AB_COUPLING_AUTO = 2,
+  AB_COUPLING_ETD = 3,
+  AB_COUPLING_ETDRK4 = 4
 } ab_coupling_integrator;
-/* Name "rk4" / "abm4" / "auto"; parse returns AB_E_USAGE for an unknown name. */
+/* Name "rk4" / "abm4" / "auto" / "etd" / "etdrk4"; parse returns AB_E_USAGE for an unknown name. */
 const char *ab_coupling_integrator_name(ab_coupling_integrator i);
 ab_status ab_coupling_integrator_parse(ab_ctx *ctx, const char *name, ab_coupling_integrator *i);
 
@@ -75,7 +86,7 @@ typedef struct ab_coupling_opts {
   int inflow_cache;    /* 1 (default): the inflow's shape functions and forcing weights are tabulated at the
                           stations once (verified against the inflow interface at create; falls back to it when
                           they disagree); 0: every station calls the inflow interface */
-  ab_coupling_integrator integrator; /* default AB_COUPLING_RK4 */
+  ab_coupling_integrator integrator;       /* default AB_COUPLING_AUTO (= ETD) */
   ab_coupling_input_history input_history; /* default AB_COUPLING_INPUT_KEEP */
 } ab_coupling_opts;
 void ab_coupling_opts_default(ab_coupling_opts *opts);
@@ -95,8 +106,8 @@ typedef struct ab_coupling_hub {
 
 /* Outputs at the current state (ab_coupling_rotor_get). Angles rad, SI. */
 typedef struct ab_coupling_output {
-  double time;   /* s since init */
-  double psi;    /* rad, azimuth of blade 0 */
+  double time; /* s since init */
+  double psi;  /* rad, azimuth of blade 0 */
   int n_blades;
   double tip_w[AB_COUPLING_MAX_BLADES], tip_v[AB_COUPLING_MAX_BLADES], tip_phi[AB_COUPLING_MAX_BLADES];
   double tip_w_dot[AB_COUPLING_MAX_BLADES], tip_v_dot[AB_COUPLING_MAX_BLADES], tip_phi_dot[AB_COUPLING_MAX_BLADES];
@@ -107,8 +118,8 @@ typedef struct ab_coupling_output {
   double ct_aero;                         /* aerodynamic thrust coefficient (sum of section f_z) */
   double cmx_aero, cmy_aero;              /* aerodynamic roll / pitch moment coefficients (inflow conventions) */
   int n_inflow;
-  double inflow[AB_COUPLING_MAX_INFLOW];  /* inflow states */
-  double lambda_mean;                     /* disk-average induced inflow ratio */
+  double inflow[AB_COUPLING_MAX_INFLOW]; /* inflow states */
+  double lambda_mean;                    /* disk-average induced inflow ratio */
 } ab_coupling_output;
 
 typedef struct ab_coupling_rotor ab_coupling_rotor;
@@ -176,47 +187,85 @@ double ab_coupling_rotor_energy(const ab_coupling_rotor *rotor);
 void ab_coupling_rotor_set_aero(ab_coupling_rotor *rotor, int aero_on);
 
 /* ---- periodic steady state and one-revolution averages ------------------------------------------ */
+/* How the periodic steady state is found.
+ *   NEWTON  shooting: Newton's method on F(y0) = S Phi(y0) - y0, with Phi the map of the state over one revolution
+ *           (or, when the steps per revolution divide by the blade count, over 1/Nb revolution, S the relabelling
+ *           of blade k + 1 as blade k: identical blades make the rotor periodic with T / Nb in the fixed frame), its
+ *           Jacobian (the monodromy) by forward differences, one map per state; the map restarts the multistep
+ *           history, so that it is a function of y0 alone. Converges quadratically whatever the damping of the modes.
+ *   FIXED   revolutions until the once-per-rev state repeats (with inflow resets and reduced-rank extrapolation).
+ *   AUTO    (default) FIXED for `init_revs` revolutions, then NEWTON; FIXED again when Newton fails. */
+typedef enum ab_coupling_periodic_method {
+  AB_COUPLING_PERIODIC_AUTO = 0,
+  AB_COUPLING_PERIODIC_NEWTON = 1,
+  AB_COUPLING_PERIODIC_FIXED = 2
+} ab_coupling_periodic_method;
+#define AB_COUPLING_NEWTON_MAX 32
+
 typedef struct ab_coupling_periodic_opts {
-  int max_revs;        /* revolutions before giving up (default 200) */
-  double tol;          /* convergence: max change of the once-per-rev state relative to its scale: displacements on
-                          max |q|, rates on max(max |q'|, Omega max |q|), inflow states on max(|x|, 1e-6) (default 1e-8) */
-  int accelerate;      /* revolutions (default 4) after each of which a dynamic inflow state is reset to the
-                          steady inflow of that revolution's mean loads (CT, CMx, CMy); 0 = none */
-  int extrapolate;     /* K (default 6, at most 12; 0 = off): after the acceleration revolutions, every K + 2
-                          once-per-rev states are replaced by their reduced-rank extrapolation (RRE: the affine
-                          combination with the smallest weighted one-revolution change), which removes the slow
-                          transients of lightly damped modes (with ABM4 only while the change exceeds 1000 tol) */
+  int max_revs;    /* revolutions before giving up (default 200; fixed-point iteration) */
+  double tol;      /* convergence: max change of the once-per-rev state relative to its scale: displacements on
+                      max |q|, rates on max(max |q'|, Omega max |q|), inflow states on max(|x|, 1e-6) (default 1e-8);
+                      the Newton residual is measured the same way */
+  int accelerate;  /* revolutions (default 4) after each of which a dynamic inflow state is reset to the
+                      steady inflow of that revolution's mean loads (CT, CMx, CMy); 0 = none */
+  int extrapolate; /* K (default 6, at most 12; 0 = off): after the acceleration revolutions, every K + 2
+                      once-per-rev states are replaced by their reduced-rank extrapolation (RRE: the affine
+                      combination with the smallest weighted one-revolution change), which removes the slow
+                      transients of lightly damped modes (with ABM4 only while the change exceeds 1000 tol) */
+  ab_coupling_periodic_method method; /* default AUTO */
+  int init_revs;      /* AUTO: fixed-point revolutions before Newton (default 2, with the inflow resets) */
+  int newton_max;     /* Newton iterations (default 10, at most AB_COUPLING_NEWTON_MAX) */
+  double fd_step;     /* relative forward-difference step of the monodromy (default 1e-6 of each state's scale) */
+  int symmetric;      /* 1 (default): the 1/Nb-revolution map when the steps per revolution divide by Nb */
+  int reuse_jacobian; /* 1: keep the rotor's last monodromy when it is of the same map and Omega, and recompute it
+                         only when an iteration does not reduce the residual tenfold (trim; default 0) */
 } ab_coupling_periodic_opts;
 void ab_coupling_periodic_opts_default(ab_coupling_periodic_opts *o);
 
 /* Revolution averages of blade 0 (flapping from the tip flap deflection / (R - e), spec/cli.md). */
 typedef struct ab_coupling_rev {
   double ct, cq, cp, ct_aero, cmx_aero, cmy_aero;
-  double beta0, beta1c, beta1s; /* rad */
+  double beta0, beta1c, beta1s;                /* rad */
   double tip_w_mean, tip_v_mean, tip_phi_mean; /* m, m, rad */
-  double lambda_mean;           /* disk-average induced inflow, revolution mean */
-  double hub_1p[6];             /* amplitude of the 1/rev harmonic of each fixed-frame hub load */
+  double lambda_mean;                          /* disk-average induced inflow, revolution mean */
+  double hub_1p[6];                            /* amplitude of the 1/rev harmonic of each fixed-frame hub load */
   double hub_mean[6];
-  int revs;                     /* revolutions used (periodic solve) */
-  double change;                /* last once-per-rev relative state change */
+  int revs;      /* revolutions used (periodic solve): fixed-point revolutions plus the shooting maps
+                    expressed in revolutions */
+  double change; /* last once-per-rev relative state change */
+  int newton;    /* Newton iterations (0: fixed point only) */
+  int jacobians; /* monodromy evaluations */
+  int n_res;     /* Newton residuals: res[0] at the initial state, res[k] after iteration k */
+  double res[AB_COUPLING_NEWTON_MAX + 1];
 } ab_coupling_rev;
 
 /* Run one revolution from the current state and return its averages. */
 ab_status ab_coupling_rotor_rev(ab_ctx *ctx, ab_coupling_rotor *rotor, ab_coupling_rev *rev);
-/* Run revolutions until the once-per-rev state repeats (periodic steady state); the averages of the
- * last revolution. AB_E_NO_CONVERGENCE when max_revs pass. */
+/* Periodic steady state from the current state (opts->method), then one revolution from it: its averages. The rotor
+ * is left one revolution after the periodic state (ETD / ABM4 history running). AB_E_NO_CONVERGENCE when neither
+ * Newton nor max_revs revolutions reach tol. */
 ab_status ab_coupling_rotor_periodic(ab_ctx *ctx, ab_coupling_rotor *rotor, const ab_coupling_periodic_opts *opts,
                                      ab_coupling_rev *rev);
+/* The Jacobian J = d Phi / d y0 (n_state x n_state, column-major) of the map Phi of the state over 1/frac of a
+ * revolution from the current state and azimuth, frac = 1 (one revolution: the monodromy matrix) or frac = Nb
+ * (1/Nb revolution, followed by the relabelling of blade k + 1 as blade k; its Nb-th power is the monodromy of
+ * identical blades); forward differences with the relative step fd_step (<= 0: 1e-6). The map restarts the multistep
+ * history. The rotor's state and azimuth are restored. AB_E_USAGE when frac is neither or the steps per revolution
+ * do not divide by it. */
+ab_status ab_coupling_rotor_monodromy(ab_ctx *ctx, ab_coupling_rotor *rotor, int frac, double fd_step, double *J);
 
 /* ---- trim ------------------------------------------------------------------------------------------ */
 typedef struct ab_coupling_trim_opts {
-  double ct;          /* thrust coefficient target */
-  int wind_tunnel;    /* 1: also zero beta_1c and beta_1s with the cyclic (forward flight); -1: automatic (mu > 0) */
-  int max_iter;       /* Newton / Broyden iterations (default 30) */
-  double tol_ct;      /* |CT - target| (default 1e-7) */
-  double tol_beta;    /* |beta_1c|, |beta_1s| in rad (default 1e-6) */
-  double fd_step;     /* rad, finite-difference control step for the Jacobian (default 1e-4) */
-  double max_step;    /* rad, largest control change per iteration (default 2 deg) */
+  double ct;           /* thrust coefficient target */
+  int wind_tunnel;     /* 1: also zero beta_1c and beta_1s with the cyclic (forward flight); -1: automatic (mu > 0) */
+  int max_iter;        /* Newton / Broyden iterations (default 30) */
+  double tol_ct;       /* |CT - target| (default 1e-7) */
+  double tol_beta;     /* |beta_1c|, |beta_1s| in rad (default 1e-6) */
+  double fd_step;      /* rad, finite-difference control step for the Jacobian (default 1e-4) */
+  double max_step;     /* rad, largest control change per iteration (default 2 deg) */
+  double continuation; /* wind-tunnel trim above this advance ratio (default 0.1; 0 = off) is reached through
+                          trims at equal steps of mu no larger than it, each starting from the previous one */
   ab_coupling_periodic_opts periodic;
 } ab_coupling_trim_opts;
 void ab_coupling_trim_opts_default(ab_coupling_trim_opts *o);
@@ -224,30 +273,31 @@ void ab_coupling_trim_opts_default(ab_coupling_trim_opts *o);
 typedef struct ab_coupling_trim_result {
   int converged;
   int iterations;
-  double residual[3];        /* CT - target, beta_1c, beta_1s (rad) of the last evaluation */
-  double residual_norm;      /* max of |residual_i| / tol_i */
+  double residual[3];   /* CT - target, beta_1c, beta_1s (rad) of the last evaluation */
+  double residual_norm; /* max of |residual_i| / tol_i */
   ab_coupling_controls controls;
-  ab_coupling_rev rev;       /* averages at the trimmed state */
+  ab_coupling_rev rev; /* averages at the trimmed state */
 } ab_coupling_trim_result;
 
 /* Trim from the rotor's current controls (hover: collective; wind-tunnel: collective and cyclic) by
  * Newton with a finite-difference Jacobian, updated by Broyden; each evaluation is the periodic steady
- * state. The rotor is left at the trimmed state. AB_E_NO_CONVERGENCE with the residuals when max_iter
- * pass; res is filled in either case. */
+ * state (Newton shooting, the monodromy reused between evaluations). Forward flight above opts->continuation is
+ * reached by continuation in mu. The rotor is left at the trimmed state. AB_E_NO_CONVERGENCE with the residuals when
+ * max_iter pass; res is filled in either case. */
 ab_status ab_coupling_trim(ab_ctx *ctx, ab_coupling_rotor *rotor, const ab_coupling_trim_opts *opts,
                            ab_coupling_trim_result *res);
 
 /* ---- simulation with history ------------------------------------------------------------------- */
 typedef struct ab_coupling_sim_summary {
   int revs, steps;
-  double dpsi;            /* rad */
-  double sim_seconds;     /* simulated time */
+  double dpsi;        /* rad */
+  double sim_seconds; /* simulated time */
   double wall_seconds;
   double realtime_factor; /* sim_seconds / wall_seconds */
   int diverged;
-  double diverged_time;   /* s */
+  double diverged_time; /* s */
   int diverged_blade;
-  ab_coupling_rev last;   /* averages of the last complete revolution */
+  ab_coupling_rev last; /* averages of the last complete revolution */
 } ab_coupling_sim_summary;
 
 /* Simulate `revs` revolutions from the current state. history_path (may be NULL): CSV of every step,
@@ -264,14 +314,13 @@ ab_status ab_coupling_simulate(ab_ctx *ctx, ab_coupling_rotor *rotor, int revs, 
  * revolutions with the model's dpsi. time, tip_w, tip_w_dot: caller arrays of n_out entries; *n_written
  * samples written (one per step, at most n_out). */
 ab_status ab_coupling_h_response(ab_ctx *ctx, const ab_input_model *model, const ab_modal_reduced *red, double H,
-                                 int revs, int n_out, double *time, double *tip_w, double *tip_w_dot,
-                                 int *n_written);
+                                 int revs, int n_out, double *time, double *tip_w, double *tip_w_dot, int *n_written);
 
 /* ---- reduced blade of a model (beam -> modes -> reduction) --------------------------------------- */
 typedef struct ab_coupling_blade {
   ab_beam *beam;
-  ab_modal_result *modes;  /* at (H, Omega) of the model (or the overrides) */
-  ab_modal_reduced *red;   /* stations = the model's blade-element stations */
+  ab_modal_result *modes; /* at (H, Omega) of the model (or the overrides) */
+  ab_modal_reduced *red;  /* stations = the model's blade-element stations */
 } ab_coupling_blade;
 /* Build the beam (bopts may be NULL), solve n_modes (0: model reduction.modes, default 8) undamped
  * rotating modes at stiffness factor H (<= 0: model) and rotor speed omega (<= 0: model) and reduce them at

@@ -17,26 +17,47 @@ struct ab_coupling_rotor {
   int nb, n, ns, ni, ny; /* blades, modes, stations, inflow states, state size */
   int spr;               /* steps per revolution */
   double Omega, H, R, e, dpsi, dt, rho, area, norm_T;
-  double *Minv, *Kt, *Ct;         /* n x n: M~^-1, H Ke~ + Omega^2 Komega~, C~ + Omega G~ */
+  double *Minv, *Kt, *Ct; /* n x n: M~^-1, H Ke~ + Omega^2 Komega~, C~ + Omega G~ */
+  double *A21, *A22;      /* n x n: -M~^-1 Kt, -M~^-1 Ct (q'' = A21 q + A22 q' + M~^-1 F) */
+  double *gq;             /* nb x n: M~^-1 F (aerodynamic and hub forcing) of the last rhs */
+  double *Jaq, *Jaqd;     /* n x n: d g / d q, d g / d q' of one blade (aerodynamic stiffness and damping,
+                             azimuth average at set-up): the exponential integrators' linear part */
+  /* exponential integrators (etd.c): per blade z = [q; q'], m = 2n; N = [g_0 .. g_{nb-1}, inflow x'] (nN entries) */
+  int nN;
+  double *etd_X, *etd_E, *etd_E2;            /* m x m: h A (work), e^{hA}, e^{hA/2} */
+  double *etd_phi;                           /* 4 m x n: phi_k(hA) Bt, k = 1..4 */
+  double *etd_W;                             /* 4 m x n: ETD-AB4 weights of g_n .. g_{n-3} */
+  double *etd_F1, *etd_F2, *etd_F3, *etd_P2; /* m x n: ETDRK4 weights; (h/2) phi1(hA/2) Bt */
+  double etd_beta[4];                        /* AB4 weights (times h) of the inflow derivatives */
+  double *etd_work;                          /* ab_coupling_etd_work_size(n) */
+  int *etd_ipiv;
+  int etd_ok;            /* the weights are those of the current dt, Omega and H */
+  double *etd_N[4], *ya; /* ETDRK4 stage forcings (nN) and the first stage state (ny) */
+  /* periodic shooting (periodic.c): monodromy of the last Newton solve and its key, work vectors */
+  double *jac, *sh_lu, *sh_y0, *sh_f0, *sh_yp, *sh_fp, *sh_best;
+  int *sh_ipiv;
+  int jac_ok, jac_frac;
+  double jac_omega, jac_H;
+  int expl_mode;                  /* explicit integrator unstable for this kept mode (0-based), or -1 */
+  double expl_per_rev, expl_dpsi; /* its frequency (per rev) and the largest stable dpsi (rad) */
   double *y, *y0, *k1, *k2, *k3, *k4, *yt, *yrev, *ytrim;
-  double *fh[4];                  /* ABM4 derivative history ring (slot 0 newest) */
-  ab_coupling_integrator integ;   /* resolved integrator */
-  int nh, hcur;                   /* valid history entries; 1 when slot 0 is the derivative at the current state */
-  double *rre;                    /* ny x (AB_COUPLING_RRE_MAX + 2) once-per-rev states for the extrapolation */
-  double *qdd;                    /* nb x n modal accelerations of the last rhs */
-  double *F;                      /* n generalised force (one blade) */
-  double yt_acc_tmp[64];          /* n <= 64 modes: M~ q'' of one blade */
-  double *st_fz, *st_fy, *st_mx;  /* nb x ns section loads of the last rhs (N/m, N m/m) */
-  double *st_w, *st_v;            /* nb x ns flap / lag deflection of the last rhs (m) */
-  double *hubv;                   /* 6 n: mass-weighted shape integrals (hub-motion loads) */
+  double *fh[4];                      /* ABM4 derivative history ring (slot 0 newest) */
+  ab_coupling_integrator integ;       /* resolved integrator */
+  int nh, hcur;                       /* valid history entries; 1 when slot 0 is the derivative at the current state */
+  double *rre;                        /* ny x (AB_COUPLING_RRE_MAX + 2) once-per-rev states for the extrapolation */
+  double *qdd;                        /* nb x n modal accelerations of the last rhs */
+  double *F;                          /* n generalised force (one blade) */
+  double *st_fz, *st_fy, *st_mx;      /* nb x ns section loads of the last rhs (N/m, N m/m) */
+  double *st_w, *st_v;                /* nb x ns flap / lag deflection of the last rhs (m) */
+  double *hubv;                       /* 6 n: mass-weighted shape integrals (hub-motion loads) */
   double ct_aero, cmx_aero, cmy_aero; /* aerodynamic CT, CMx, CMy (inflow conventions) of the last rhs */
-  ab_aero_inflow *inflow;         /* NULL with opts.fixed_inflow */
-  int inflow_uniform;             /* uniform momentum: algebraic, updated after each step */
+  ab_aero_inflow *inflow;             /* NULL with opts.fixed_inflow */
+  int inflow_uniform;                 /* uniform momentum: algebraic, updated after each step */
   int nforce;
-  double *forcing, *xdot;         /* inflow forcing of the last rhs, inflow state derivative */
+  double *forcing, *xdot; /* inflow forcing of the last rhs, inflow state derivative */
   ab_aero_inflow_flight ifl;
-  ab_aero_be_opts beo;            /* blade-element options (density, tip loss) */
-  ab_aero_lookup *hint;           /* nb x ns x 2 airfoil lookup caches */
+  ab_aero_be_opts beo;  /* blade-element options (density, tip loss) */
+  ab_aero_lookup *hint; /* nb x ns x 2 airfoil lookup caches */
   /* inflow tables at the stations (opts.inflow_cache): forcing component j = sum_k lift_k A[k nf + j] T_j(psi_k),
    * induced inflow = sum_i x_i B[k ni + i] T_i(psi), T = cos(m psi) or sin(m psi) */
   int cache_on, hmax;
@@ -60,6 +81,14 @@ struct ab_coupling_rotor {
   double *lqP;
   double lq_m, lq_s1, lq_s2;
 };
+
+/* Matrix exponential E = e^A of the m x m column-major A (overwritten), [13/13] Pade with scaling and squaring;
+ * work of ab_coupling_expm_work_size(m) doubles, ipiv m entries. Returns non-zero on failure (non-finite). */
+size_t ab_coupling_expm_work_size(int m);
+int ab_coupling_expm(int m, double *A, double *E, double *work, int *ipiv);
+/* Doubles of r->etd_work for n modes; build the ETD-AB4 / ETDRK4 weights of r (dt, A21, A22); non-zero on failure. */
+size_t ab_coupling_etd_work_size(int n);
+int ab_coupling_etd_build(ab_coupling_rotor *r);
 
 /* Forget the multistep history and the evaluation cache (after a change of state; ab_coupling_rotor_restart). */
 void ab_coupling_rotor_history_reset(ab_coupling_rotor *r);

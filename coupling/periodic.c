@@ -1,6 +1,7 @@
 /* One-revolution averages, periodic steady state, trim (Newton with a finite-difference Jacobian and
  * Broyden updates on the periodic steady state).
  * SPDX-License-Identifier: GPL-2.0-or-later */
+#include <lapacke.h>
 #include <math.h>
 #include <string.h>
 
@@ -11,6 +12,12 @@ void ab_coupling_periodic_opts_default(ab_coupling_periodic_opts *o) {
   o->tol = 1e-8;
   o->accelerate = 4;
   o->extrapolate = 6;
+  o->method = AB_COUPLING_PERIODIC_AUTO;
+  o->init_revs = 2;
+  o->newton_max = 10;
+  o->fd_step = 1e-6;
+  o->symmetric = 1;
+  o->reuse_jacobian = 0;
 }
 
 /* Weights of the state components: displacements on max |q|, rates on max(max |q'|, Omega max |q|), inflow
@@ -142,27 +149,24 @@ cleanup:
   return st;
 }
 
-ab_status ab_coupling_rotor_periodic(ab_ctx *ctx, ab_coupling_rotor *r, const ab_coupling_periodic_opts *opts,
-                                     ab_coupling_rev *rev) {
+/* Fixed-point revolutions (at most max_revs) until the once-per-rev change is below tol; *change the last change. */
+static ab_status fixed_point(ab_ctx *ctx, ab_coupling_rotor *r, const ab_coupling_periodic_opts *opts, int max_revs,
+                             ab_coupling_rev *rev, double *change_out) {
   ab_status st = AB_OK;
-  ab_coupling_periodic_opts o;
-  if (opts)
-    o = *opts;
-  else
-    ab_coupling_periodic_opts_default(&o);
+  const ab_coupling_periodic_opts o = *opts;
   double change = INFINITY;
   int revs = 0, nstore = 0;
   const int nq = 2 * r->n * r->nb;
   const int K = o.extrapolate < 0 ? 0 : (o.extrapolate > AB_COUPLING_RRE_MAX ? AB_COUPLING_RRE_MAX : o.extrapolate);
-  while (revs < o.max_revs) {
+  while (revs < max_revs) {
     /* the state at the start of the revolution */
     memcpy(r->yrev, r->y, (size_t)r->ny * sizeof *r->y);
     AB_TRY(ab_coupling_rotor_rev(ctx, r, rev));
     revs++;
-    if (revs <= o.accelerate && r->inflow && !r->inflow_uniform)
-    {
+    if (revs <= o.accelerate && r->inflow && !r->inflow_uniform) {
       AB_TRY(ab_coupling_inflow_steady(ctx, r, rev->ct_aero > 0.0 ? rev->ct_aero : 0.0,
-                                       rev->ct_aero > 0.0 ? rev->cmx_aero : 0.0, rev->ct_aero > 0.0 ? rev->cmy_aero : 0.0, r->y + nq));
+                                       rev->ct_aero > 0.0 ? rev->cmx_aero : 0.0,
+                                       rev->ct_aero > 0.0 ? rev->cmy_aero : 0.0, r->y + nq));
       ab_coupling_rotor_history_reset(r);
     }
     double dmax = 0.0, smax_q = 0.0, smax_qd = 0.0;
@@ -184,9 +188,10 @@ ab_status ab_coupling_rotor_periodic(ab_ctx *ctx, ab_coupling_rotor *r, const ab
       dmax = fmax(dmax, fabs(r->y[i] - r->yrev[i]) / (fabs(r->y[i]) > 1e-6 ? fabs(r->y[i]) : 1e-6));
     change = dmax;
     if (change <= o.tol) break;
-    /* with the multistep ABM4 only while far from the orbit: it restarts after each extrapolation, which perturbs
-     * the orbit at the level of its truncation error, so its last revolutions run undisturbed */
-    if (K > 0 && revs > o.accelerate && (r->integ != AB_COUPLING_ABM4 || change > 1e3 * o.tol)) {
+    /* with the multistep ABM4 and ETD only while far from the orbit: it restarts after each extrapolation, which
+     * perturbs the orbit at the level of its truncation error, so its last revolutions run undisturbed */
+    if (K > 0 && revs > o.accelerate &&
+        (!(r->integ == AB_COUPLING_ABM4 || r->integ == AB_COUPLING_ETD) || change > 1e3 * o.tol)) {
       memcpy(r->rre + (size_t)nstore * (size_t)r->ny, r->y, (size_t)r->ny * sizeof *r->y);
       if (++nstore == K + 2) {
         /* extrapolate, then restart the sequence from the extrapolated state (kept when it is finite) */
@@ -200,10 +205,208 @@ ab_status ab_coupling_rotor_periodic(ab_ctx *ctx, ab_coupling_rotor *r, const ab
   }
   rev->revs = revs;
   rev->change = change;
+cleanup:
+  *change_out = change;
+  return st;
+}
+
+/* Weighted size of the state difference d (the periodic convergence measure, scales of y). */
+static double wnorm(const ab_coupling_rotor *r, const double *y, const double *d) {
+  double sq, sqd, m = 0.0;
+  state_scales(r, y, &sq, &sqd);
+  for (int i = 0; i < r->ny; i++) m = fmax(m, fabs(d[i]) * weight(r, i, y, sq, sqd));
+  return m;
+}
+
+/* The map: the state after 1/frac revolution from y0 at the current azimuth (multistep history restarted), blade k
+ * relabelled k + 1 when frac > 1, into out; the rotor's azimuth and time are restored, its state is left at the end. */
+static ab_status shoot(ab_ctx *ctx, ab_coupling_rotor *r, const double *y0, int frac, double *out) {
+  ab_status st = AB_OK;
+  const double psi0 = r->psi, t0 = r->time;
+  const int nsteps = r->spr / frac, m = 2 * r->n;
+  ab_coupling_rotor_state_set(r, y0);
+  for (int s = 0; s < nsteps && st == AB_OK; s++) st = ab_coupling_rotor_step(ctx, r);
+  r->psi = psi0;
+  r->time = t0;
+  ab_coupling_rotor_history_reset(r);
+  AB_TRY(st);
+  if (frac > 1) {
+    /* blade k ends where blade k + 1 started: (S y)_{k+1} = y_k */
+    for (int b = 0; b < r->nb; b++)
+      memcpy(out + (size_t)((b + 1) % r->nb) * (size_t)m, r->y + (size_t)b * (size_t)m, (size_t)m * sizeof *out);
+    for (int i = m * r->nb; i < r->ny; i++) out[i] = r->y[i];
+  } else {
+    memcpy(out, r->y, (size_t)r->ny * sizeof *out);
+  }
+cleanup:
+  return st;
+}
+
+/* Forward-difference Jacobian of shoot at y0 into J (f0 = shoot(y0) given); steps fd of each state's scale. */
+static ab_status jacobian(ab_ctx *ctx, ab_coupling_rotor *r, const double *y0, const double *f0, int frac, double fd,
+                          double *J) {
+  ab_status st = AB_OK;
+  const int ny = r->ny, nq = 2 * r->n * r->nb;
+  double sq, sqd, sx = 1e-4;
+  state_scales(r, y0, &sq, &sqd);
+  for (int i = nq; i < ny; i++) sx = fmax(sx, fabs(y0[i]));
+  for (int j = 0; j < ny; j++) {
+    const double scale = j >= nq ? sx : ((j / r->n) % 2 ? sqd : sq);
+    const double d = fd * fmax(fabs(y0[j]), scale);
+    memcpy(r->sh_yp, y0, (size_t)ny * sizeof *y0);
+    r->sh_yp[j] += d;
+    const double dj = r->sh_yp[j] - y0[j]; /* the step as represented */
+    AB_TRY(shoot(ctx, r, r->sh_yp, frac, r->sh_fp));
+    for (int i = 0; i < ny; i++) J[i + (size_t)j * ny] = (r->sh_fp[i] - f0[i]) / dj;
+  }
+cleanup:
+  return st;
+}
+
+static int map_frac(const ab_coupling_rotor *r, int symmetric) {
+  return symmetric && r->nb > 1 && r->spr % r->nb == 0 ? r->nb : 1;
+}
+
+ab_status ab_coupling_rotor_monodromy(ab_ctx *ctx, ab_coupling_rotor *r, int frac, double fd_step, double *J) {
+  ab_status st = AB_OK;
+  AB_CHECK(r && J, AB_E_USAGE, "ab_coupling_rotor_monodromy: NULL argument");
+  AB_CHECK(frac == 1 || (frac == r->nb && r->spr % r->nb == 0), AB_E_USAGE,
+           "monodromy over 1/%d revolution: expected 1 or the blade count %d with steps per revolution (%d) divisible "
+           "by it",
+           frac, r->nb, r->spr);
+  memcpy(r->sh_y0, r->y, (size_t)r->ny * sizeof *r->y);
+  st = shoot(ctx, r, r->sh_y0, frac, r->sh_f0);
+  if (st == AB_OK) st = jacobian(ctx, r, r->sh_y0, r->sh_f0, frac, fd_step > 0.0 ? fd_step : 1e-6, J);
+  ab_coupling_rotor_state_set(r, r->sh_y0);
+cleanup:
+  return st;
+}
+
+/* Newton shooting from the current state: on success (*ok = 1) the rotor holds the periodic state y0 (residual
+ * <= tol) at the starting azimuth; otherwise (*ok = 0) the best state found. Errors other than a failed shot
+ * (divergence of a trial state) are returned. */
+static ab_status newton(ab_ctx *ctx, ab_coupling_rotor *r, const ab_coupling_periodic_opts *o, ab_coupling_rev *rev,
+                        int *ok) {
+  ab_status st = AB_OK;
+  const int ny = r->ny, frac = map_frac(r, o->symmetric);
+  const int itmax =
+      o->newton_max < 0 ? 0 : (o->newton_max > AB_COUPLING_NEWTON_MAX ? AB_COUPLING_NEWTON_MAX : o->newton_max);
+  const double fd = o->fd_step > 0.0 ? o->fd_step : 1e-6;
+  double *y0 = r->sh_y0, *f = r->sh_f0, *dx = r->sh_fp;
+  *ok = 0;
+  memcpy(y0, r->y, (size_t)ny * sizeof *y0);
+  memcpy(r->sh_best, y0, (size_t)ny * sizeof *y0);
+  AB_TRY(shoot(ctx, r, y0, frac, f));
+  int shots = 1;
+  for (int i = 0; i < ny; i++) f[i] -= y0[i];
+  double res = wnorm(r, y0, f);
+  rev->n_res = 1;
+  rev->res[0] = res;
+  const int reuse =
+      o->reuse_jacobian && r->jac_ok && r->jac_frac == frac && r->jac_omega == r->Omega && r->jac_H == r->H;
+  if (!reuse) r->jac_ok = 0;
+  for (int it = 0; it < itmax && res > o->tol; it++) {
+    if (!r->jac_ok || !o->reuse_jacobian) {
+      /* J = d(S Phi)/dy0 at y0: shoot(y0) = f + y0 */
+      for (int i = 0; i < ny; i++) r->sh_yp[i] = f[i] + y0[i];
+      memcpy(r->sh_lu, r->sh_yp, (size_t)ny * sizeof *y0); /* keep shoot(y0) while jacobian() uses sh_yp */
+      ab_status js = jacobian(NULL, r, y0, r->sh_lu, frac, fd, r->jac);
+      shots += ny;
+      rev->jacobians++;
+      if (js == AB_E_DIVERGED) goto fail; /* a perturbed state diverged: not a periodic solve for Newton */
+      if (js != AB_OK) AB_TRY(jacobian(ctx, r, y0, r->sh_lu, frac, fd, r->jac)); /* again, for the message */
+      r->jac_ok = 1;
+      r->jac_frac = frac;
+      r->jac_omega = r->Omega;
+      r->jac_H = r->H;
+    }
+    /* (J - I) dx = -f */
+    for (size_t k = 0; k < (size_t)ny * ny; k++) r->sh_lu[k] = r->jac[k];
+    for (int i = 0; i < ny; i++) {
+      r->sh_lu[i + (size_t)i * ny] -= 1.0;
+      dx[i] = -f[i];
+    }
+    if (LAPACKE_dgesv_work(LAPACK_COL_MAJOR, ny, 1, r->sh_lu, ny, r->sh_ipiv, dx, ny) != 0) goto fail;
+    /* the Newton step, halved (at most 4 times) while it does not reduce the residual */
+    double lam = 1.0, res1 = INFINITY;
+    for (int ls = 0; ls < 5; ls++, lam *= 0.5) {
+      for (int i = 0; i < ny; i++) r->sh_best[i] = y0[i] + lam * dx[i];
+      ab_status ss = shoot(NULL, r, r->sh_best, frac, r->sh_yp);
+      shots++;
+      if (ss == AB_E_DIVERGED) continue;                                  /* a trial state diverged: a shorter step */
+      if (ss != AB_OK) AB_TRY(shoot(ctx, r, r->sh_best, frac, r->sh_yp)); /* again, for the message */
+      for (int i = 0; i < ny; i++) r->sh_yp[i] -= r->sh_best[i];
+      res1 = wnorm(r, r->sh_best, r->sh_yp);
+      if (res1 < res) break;
+    }
+    if (!(res1 < res)) {
+      /* no progress: a fresh Jacobian once, else give up */
+      if (o->reuse_jacobian && rev->jacobians == 0) {
+        r->jac_ok = 0;
+        continue;
+      }
+      break;
+    }
+    memcpy(y0, r->sh_best, (size_t)ny * sizeof *y0);
+    memcpy(f, r->sh_yp, (size_t)ny * sizeof *f);
+    if (o->reuse_jacobian && res1 > 0.1 * res) r->jac_ok = 0; /* slow: refresh the monodromy */
+    res = res1;
+    rev->newton = it + 1;
+    rev->res[rev->n_res++] = res;
+  }
+  *ok = res <= o->tol;
+fail:
+  memcpy(r->sh_best, y0, (size_t)ny * sizeof *y0);
+  ab_coupling_rotor_state_set(r, r->sh_best);
+  rev->revs += (shots + frac - 1) / frac;
+  rev->change = res;
+cleanup:
+  return st;
+}
+
+ab_status ab_coupling_rotor_periodic(ab_ctx *ctx, ab_coupling_rotor *r, const ab_coupling_periodic_opts *opts,
+                                     ab_coupling_rev *rev) {
+  ab_status st = AB_OK;
+  ab_coupling_periodic_opts o;
+  ab_coupling_rev info;
+  double change = INFINITY;
+  if (opts)
+    o = *opts;
+  else
+    ab_coupling_periodic_opts_default(&o);
+  memset(&info, 0, sizeof info);
+  memset(rev, 0, sizeof *rev);
+  int revs = 0;
+  if (o.method != AB_COUPLING_PERIODIC_NEWTON) {
+    /* fixed point: all of it (FIXED) or the initial revolutions (AUTO) */
+    const int n0 =
+        o.method == AB_COUPLING_PERIODIC_FIXED ? o.max_revs : (o.init_revs < o.max_revs ? o.init_revs : o.max_revs);
+    AB_TRY(fixed_point(ctx, r, &o, n0, rev, &change));
+    revs += rev->revs;
+  }
+  if (change > o.tol && o.method != AB_COUPLING_PERIODIC_FIXED) {
+    int ok = 0;
+    AB_TRY(newton(ctx, r, &o, &info, &ok));
+    revs += info.revs;
+    change = info.change;
+    if (ok) {
+      AB_TRY(ab_coupling_rotor_rev(ctx, r, rev)); /* the averages over one revolution from the periodic state */
+      revs += 1;
+    } else if (o.method == AB_COUPLING_PERIODIC_AUTO && revs < o.max_revs) {
+      AB_TRY(fixed_point(ctx, r, &o, o.max_revs - revs, rev, &change));
+      revs += rev->revs;
+    }
+  }
+  rev->revs = revs;
+  rev->change = change;
+  rev->newton = info.newton;
+  rev->jacobians = info.jacobians;
+  rev->n_res = info.n_res;
+  memcpy(rev->res, info.res, sizeof rev->res);
   AB_CHECK(change <= o.tol, AB_E_NO_CONVERGENCE,
-           "no periodic steady state after %d revolutions: the once-per-rev state still changes by %.3g "
-           "(tolerance %.3g); the rotor may be unstable or lightly damped",
-           revs, change, o.tol);
+           "no periodic steady state after %d revolutions%s: the once-per-rev state still changes by %.3g "
+           "(tolerance %.3g); the rotor may be unstable",
+           revs, info.n_res ? " and Newton shooting" : "", change, o.tol);
 cleanup:
   return st;
 }

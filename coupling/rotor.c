@@ -10,6 +10,7 @@
  */
 #define _POSIX_C_SOURCE 200809L
 #include <complex.h>
+#include <lapacke.h>
 #include <math.h>
 #include <string.h>
 
@@ -23,7 +24,7 @@ void ab_coupling_opts_default(ab_coupling_opts *o) {
   o->fixed_inflow = 0;
   o->lambda_fixed = 0.0;
   o->inflow_cache = 1;
-  o->integrator = AB_COUPLING_RK4;
+  o->integrator = AB_COUPLING_AUTO;
   o->input_history = AB_COUPLING_INPUT_KEEP;
 }
 
@@ -44,6 +45,32 @@ void ab_coupling_rotor_destroy(ab_coupling_rotor **rotor) {
   ab_free(r->Minv);
   ab_free(r->Kt);
   ab_free(r->Ct);
+  ab_free(r->A21);
+  ab_free(r->A22);
+  ab_free(r->gq);
+  ab_free(r->Jaq);
+  ab_free(r->Jaqd);
+  ab_free(r->etd_X);
+  ab_free(r->etd_E);
+  ab_free(r->etd_E2);
+  ab_free(r->etd_phi);
+  ab_free(r->etd_W);
+  ab_free(r->etd_F1);
+  ab_free(r->etd_F2);
+  ab_free(r->etd_F3);
+  ab_free(r->etd_P2);
+  ab_free(r->etd_work);
+  ab_free(r->etd_ipiv);
+  for (int j = 0; j < 4; j++) ab_free(r->etd_N[j]);
+  ab_free(r->ya);
+  ab_free(r->jac);
+  ab_free(r->sh_lu);
+  ab_free(r->sh_y0);
+  ab_free(r->sh_f0);
+  ab_free(r->sh_yp);
+  ab_free(r->sh_fp);
+  ab_free(r->sh_best);
+  ab_free(r->sh_ipiv);
   ab_free(r->y);
   ab_free(r->y0);
   ab_free(r->k1);
@@ -69,42 +96,13 @@ void ab_coupling_rotor_destroy(ab_coupling_rotor **rotor) {
   *rotor = NULL;
 }
 
-/* Invert the n x n column-major matrix A (Gauss-Jordan, partial pivoting) into Ainv; work 2 n^2. */
+/* Ainv = A^-1 (n x n column-major) by LAPACK's LU solve against the identity; work n^2 + n. Non-zero if singular. */
 static int invert(int n, const double *A, double *Ainv, double *work) {
-  double *a = work;
-  for (int i = 0; i < n * n; i++) a[i] = A[i];
+  lapack_int *ipiv = (lapack_int *)(work + (size_t)n * (size_t)n);
+  memcpy(work, A, (size_t)n * (size_t)n * sizeof *A);
   for (int i = 0; i < n * n; i++) Ainv[i] = 0.0;
   for (int i = 0; i < n; i++) Ainv[i + i * n] = 1.0;
-  for (int c = 0; c < n; c++) {
-    int p = c;
-    for (int i = c + 1; i < n; i++)
-      if (fabs(a[i + c * n]) > fabs(a[p + c * n])) p = i;
-    if (!(fabs(a[p + c * n]) > 0.0)) return 1;
-    if (p != c)
-      for (int j = 0; j < n; j++) {
-        double t = a[c + j * n];
-        a[c + j * n] = a[p + j * n];
-        a[p + j * n] = t;
-        t = Ainv[c + j * n];
-        Ainv[c + j * n] = Ainv[p + j * n];
-        Ainv[p + j * n] = t;
-      }
-    const double d = 1.0 / a[c + c * n];
-    for (int j = 0; j < n; j++) {
-      a[c + j * n] *= d;
-      Ainv[c + j * n] *= d;
-    }
-    for (int i = 0; i < n; i++) {
-      if (i == c) continue;
-      const double f = a[i + c * n];
-      if (f == 0.0) continue;
-      for (int j = 0; j < n; j++) {
-        a[i + j * n] -= f * a[c + j * n];
-        Ainv[i + j * n] -= f * Ainv[c + j * n];
-      }
-    }
-  }
-  return 0;
+  return LAPACKE_dgesv_work(LAPACK_COL_MAJOR, n, n, work, n, ipiv, Ainv, n) != 0;
 }
 
 static void update_matrices(ab_coupling_rotor *r) {
@@ -115,6 +113,19 @@ static void update_matrices(ab_coupling_rotor *r) {
     r->Kt[k] = r->H * red->Ke[k] + W * W * red->Komega[k];
     r->Ct[k] = red->C[k] + W * red->G[k];
   }
+  /* A21 = -M~^-1 Kt, A22 = -M~^-1 Ct */
+  const int n = r->n;
+  for (int j = 0; j < n; j++)
+    for (int i = 0; i < n; i++) {
+      double a = 0.0, c = 0.0;
+      for (int k = 0; k < n; k++) {
+        a += r->Minv[i + k * n] * r->Kt[k + j * n];
+        c += r->Minv[i + k * n] * r->Ct[k + j * n];
+      }
+      r->A21[i + j * n] = -a;
+      r->A22[i + j * n] = -c;
+    }
+  r->etd_ok = 0;
 }
 
 /* Mass-weighted shape integrals for the hub-motion inertial loads. */
@@ -229,20 +240,31 @@ cleanup:
 }
 
 const char *ab_coupling_integrator_name(ab_coupling_integrator i) {
-  return i == AB_COUPLING_ABM4 ? "abm4" : (i == AB_COUPLING_AUTO ? "auto" : "rk4");
+  switch (i) {
+    case AB_COUPLING_RK4:
+      return "rk4";
+    case AB_COUPLING_ABM4:
+      return "abm4";
+    case AB_COUPLING_ETD:
+      return "etd";
+    case AB_COUPLING_ETDRK4:
+      return "etdrk4";
+    default:
+      return "auto";
+  }
 }
 
 ab_status ab_coupling_integrator_parse(ab_ctx *ctx, const char *name, ab_coupling_integrator *i) {
   ab_status st = AB_OK;
-  AB_CHECK(name, AB_E_USAGE, "integrator: missing name (rk4, abm4 or auto)");
-  if (strcmp(name, "rk4") == 0)
-    *i = AB_COUPLING_RK4;
-  else if (strcmp(name, "abm4") == 0)
-    *i = AB_COUPLING_ABM4;
-  else if (strcmp(name, "auto") == 0)
-    *i = AB_COUPLING_AUTO;
-  else
-    AB_CHECK(0, AB_E_USAGE, "unknown integrator \"%s\": expected rk4, abm4 or auto", name);
+  static const ab_coupling_integrator all[] = {AB_COUPLING_AUTO, AB_COUPLING_ETD, AB_COUPLING_ETDRK4, AB_COUPLING_RK4,
+                                               AB_COUPLING_ABM4};
+  AB_CHECK(name, AB_E_USAGE, "integrator: missing name (etd, etdrk4, rk4, abm4 or auto)");
+  for (size_t k = 0; k < sizeof all / sizeof all[0]; k++)
+    if (strcmp(name, ab_coupling_integrator_name(all[k])) == 0) {
+      *i = all[k];
+      goto cleanup;
+    }
+  AB_CHECK(0, AB_E_USAGE, "unknown integrator \"%s\": expected etd, etdrk4, rk4, abm4 or auto", name);
 cleanup:
   return st;
 }
@@ -275,21 +297,127 @@ static double abm4_root_max(double complex z) {
   return m;
 }
 
-/* AUTO: ABM4 if every mode (diagonal frequency and damping of the reduced system) is inside its stability region. */
-static ab_coupling_integrator choose_integrator(const ab_coupling_rotor *r) {
-  if (r->opts.integrator != AB_COUPLING_AUTO) return r->opts.integrator;
-  const int n = r->n;
-  for (int i = 0; i < n; i++) {
-    const double m = r->red->M[i + i * n], k = r->Kt[i + i * n], c = r->red->C[i + i * n];
-    if (!(m > 0.0) || !(k > 0.0)) return AB_COUPLING_RK4;
-    const double w = sqrt(k / m), zeta = c / (2.0 * sqrt(k * m));
-    if (!(zeta > 0.0)) return AB_COUPLING_RK4; /* undamped: ABM4 amplifies it */
-    const double h = r->dt;
-    const double complex z = zeta < 1.0 ? h * w * (-zeta + I * sqrt(1.0 - zeta * zeta))
-                                        : h * w * (-zeta - sqrt(zeta * zeta - 1.0));
-    if (abm4_root_max(z) > 1.0 - 1e-9) return AB_COUPLING_RK4;
+/* 1 when z = h s lies in the stability region of the explicit integrator (RK4: |1 + z + z^2/2 + z^3/6 + z^4/24| <= 1;
+ * ABM4-PECE: every root of its amplification quartic inside the unit circle), up to the tolerance below. */
+static int explicit_stable(ab_coupling_integrator integ, double complex z, double steps_per_rev) {
+  double amp;
+  if (integ == AB_COUPLING_ABM4) {
+    amp = abm4_root_max(z);
+  } else {
+    const double complex R = 1.0 + z * (1.0 + z * (0.5 + z * (1.0 / 6.0 + z / 24.0)));
+    amp = cabs(R);
   }
-  return AB_COUPLING_ABM4;
+  /* a numerical growth below 0.1 % per revolution is accepted: ABM4 amplifies undamped modes that slightly, and
+   * light aerodynamic or structural damping outweighs it */
+  return steps_per_rev * log(amp) <= 1e-3;
+}
+
+/* Explicit integrators: the eigenvalues s of the linear modal system z' = A z (per blade, z = [q; q']) against the
+ * method's stability region at the step; sets expl_mode (-1 when stable), its per-rev frequency and the largest
+ * stable dpsi. */
+static void explicit_check(ab_coupling_rotor *r) {
+  r->expl_mode = -1;
+  if (r->integ != AB_COUPLING_RK4 && r->integ != AB_COUPLING_ABM4) return;
+  const int n = r->n, m = 2 * n;
+  double *Am = r->etd_work, *wr = Am + (size_t)m * m, *wi = wr + m, *work = wi + m;
+  for (int i = 0; i < m * m; i++) Am[i] = 0.0;
+  for (int i = 0; i < n; i++) Am[i + (n + i) * m] = 1.0;
+  for (int j = 0; j < n; j++)
+    for (int i = 0; i < n; i++) {
+      Am[(n + i) + j * m] = r->A21[i + j * n];
+      Am[(n + i) + (n + j) * m] = r->A22[i + j * n];
+    }
+  if (LAPACKE_dgeev_work(LAPACK_COL_MAJOR, 'N', 'N', m, Am, m, wr, wi, NULL, 1, NULL, 1, work, 8 * m) != 0) return;
+  double worst = -1.0;
+  for (int k = 0; k < m; k++) {
+    const double complex s = wr[k] + I * wi[k];
+    if (explicit_stable(r->integ, r->dt * s, r->spr) || cabs(s) <= worst) continue;
+    worst = cabs(s);
+    /* the kept mode of that frequency */
+    int best = 0;
+    for (int i = 1; i < n; i++)
+      if (fabs(r->red->freq[i] - fabs(wi[k])) < fabs(r->red->freq[best] - fabs(wi[k]))) best = i;
+    r->expl_mode = best;
+    r->expl_per_rev = fabs(wi[k]) / r->Omega;
+  }
+  if (r->expl_mode < 0) return;
+  /* largest stable fraction c of the step (bisection; stability regions are star-shaped about 0 along a ray here) */
+  double lo = 0.0, hi = 1.0;
+  for (int it = 0; it < 60; it++) {
+    const double c = 0.5 * (lo + hi);
+    int ok = 1;
+    for (int k = 0; k < m && ok; k++) ok = explicit_stable(r->integ, c * r->dt * (wr[k] + I * wi[k]), r->spr / c);
+    if (ok)
+      lo = c;
+    else
+      hi = c;
+  }
+  r->expl_dpsi = lo * r->dpsi;
+}
+
+/* AB_E_USAGE when the explicit integrator is unstable for a kept mode at the step (explicit_check). */
+static ab_status integrator_status(ab_ctx *ctx, const ab_coupling_rotor *r) {
+  ab_status st = AB_OK;
+  AB_CHECK(r->expl_mode < 0, AB_E_USAGE,
+           "the %s integrator is unstable at dpsi = %.4g deg for kept mode %d (%.4g per rev, %.4g Hz): its largest "
+           "stable step is dpsi = %.4g deg; use the default exponential integrator (etd), a smaller dpsi or fewer "
+           "modes",
+           ab_coupling_integrator_name(r->integ), r->dpsi / AB_DEG, r->expl_mode + 1, r->expl_per_rev,
+           r->expl_per_rev * r->Omega / (2.0 * AB_PI), r->expl_dpsi / AB_DEG);
+cleanup:
+  return st;
+}
+
+/* The aerodynamic stiffness and damping of one blade, Jaq = d g / d q and Jaqd = d g / d q' (g = M~^-1 F), by central
+ * differences about the undeflected blade with zero inflow states at the current controls and flight condition (tip
+ * deflection steps of 1e-6 R, rates Omega times that), averaged over the azimuths 0, 90, 180, 270 deg (so that the
+ * set-up depends on the operating point only, not on the state): the exponential integrators propagate them exactly
+ * with the structure, so that the forcing they extrapolate is only the rest (for modes far above the rotor speed, their
+ * aerodynamic damping is what an extrapolated forcing could not follow). */
+static ab_status aero_jacobian(ab_ctx *ctx, ab_coupling_rotor *r) {
+  ab_status st = AB_OK;
+  const int n = r->n, ny = r->ny, naz = 4;
+  for (int k = 0; k < n * n; k++) r->Jaq[k] = r->Jaqd[k] = 0.0;
+  if (!r->aero_on) return AB_OK;
+  double *y = r->sh_yp, *gp = r->sh_fp;
+  for (int a = 0; a < naz; a++) {
+    const double psi = 2.0 * AB_PI * a / naz;
+    for (int j = 0; j < 2 * n; j++) {
+      const int i = j % n;
+      const double tip = fmax(fmax(fabs(r->red->tip_w[i]), fabs(r->red->tip_v[i])), r->R * fabs(r->red->tip_phi[i]));
+      const double d = 1e-6 * r->R / (tip > 0.0 ? tip : 1.0) * (j >= n ? r->Omega : 1.0);
+      for (int k = 0; k < ny; k++) y[k] = 0.0;
+      y[j] += d;
+      AB_TRY(ab_coupling_rhs(ctx, r, psi, y, r->k2));
+      memcpy(gp, r->gq, (size_t)n * sizeof *gp);
+      y[j] -= 2.0 * d;
+      AB_TRY(ab_coupling_rhs(ctx, r, psi, y, r->k2));
+      double *J = j >= n ? r->Jaqd : r->Jaq;
+      for (int k = 0; k < n; k++) J[k + (size_t)i * n] += (gp[k] - r->gq[k]) / (2.0 * d) / naz;
+    }
+  }
+cleanup:
+  r->eval_ok = 0;
+  return st;
+}
+
+/* Integrator and its set-up for the current Omega, H and step: the ETD weights, or the explicit stability check. */
+static ab_status integrator_setup(ab_ctx *ctx, ab_coupling_rotor *r) {
+  ab_status st = AB_OK;
+  r->integ = r->opts.integrator == AB_COUPLING_AUTO ? AB_COUPLING_ETD : r->opts.integrator;
+  if (r->integ == AB_COUPLING_ETD || r->integ == AB_COUPLING_ETDRK4) {
+    r->expl_mode = -1;
+    AB_TRY(aero_jacobian(ctx, r));
+    AB_CHECK(ab_coupling_etd_build(r) == 0, AB_E_NUMERIC,
+             "the matrix exponential of the modal system failed (non-finite modal matrices at Omega = %g rad/s?)",
+             r->Omega);
+    r->etd_ok = 1;
+  } else {
+    explicit_check(r);
+    AB_TRY(integrator_status(ctx, r));
+  }
+cleanup:
+  return st;
 }
 
 ab_coupling_integrator ab_coupling_rotor_integrator(const ab_coupling_rotor *r) { return r->integ; }
@@ -303,9 +431,9 @@ ab_status ab_coupling_rotor_create(ab_ctx *ctx, const ab_input_model *model, con
   *rotor = NULL;
   AB_CHECK_AT(model->aero.present, AB_E_INPUT, model->rotor.loc,
               "the model has no aero block: the aeroelastic loop needs aero stations, airfoils and inflow");
-  AB_CHECK_AT(model->rotor.blades >= 1 && model->rotor.blades <= AB_COUPLING_MAX_BLADES, AB_E_INPUT,
-              model->rotor.loc, "rotor.blades = %d: the aeroelastic loop handles 1 to %d blades",
-              model->rotor.blades, AB_COUPLING_MAX_BLADES);
+  AB_CHECK_AT(model->rotor.blades >= 1 && model->rotor.blades <= AB_COUPLING_MAX_BLADES, AB_E_INPUT, model->rotor.loc,
+              "rotor.blades = %d: the aeroelastic loop handles 1 to %d blades", model->rotor.blades,
+              AB_COUPLING_MAX_BLADES);
   AB_ALLOC(r, 1);
   r->model = model;
   r->red = red;
@@ -358,19 +486,24 @@ ab_status ab_coupling_rotor_create(ab_ctx *ctx, const ab_input_model *model, con
   }
   r->ns = ab_aero_be_station_count(r->be);
   AB_CHECK(red->n_st == r->ns, AB_E_USAGE,
-           "the reduced blade has mode shapes at %d stations, the model's blade element %d (aero.stations)",
-           red->n_st, r->ns);
+           "the reduced blade has mode shapes at %d stations, the model's blade element %d (aero.stations)", red->n_st,
+           r->ns);
   for (int k = 0; k < r->ns; k++) {
     const double rk = ab_aero_be_station(r->be, k)->r;
     AB_CHECK(fabs(rk - red->st_r[k]) <= 1e-9 * r->R, AB_E_USAGE,
-             "reduced-blade station %d at r = %.9g m differs from the blade-element station at %.9g m", k,
-             red->st_r[k], rk);
+             "reduced-blade station %d at r = %.9g m differs from the blade-element station at %.9g m", k, red->st_r[k],
+             rk);
   }
   const size_t nn = (size_t)r->n * (size_t)r->n, ny = (size_t)r->ny, nbs = (size_t)r->nb * (size_t)r->ns;
   AB_ALLOC(r->Minv, nn);
   AB_ALLOC(r->Kt, nn);
   AB_ALLOC(r->Ct, nn);
-  AB_ALLOC(work, 2 * nn);
+  AB_ALLOC(r->A21, nn);
+  AB_ALLOC(r->A22, nn);
+  AB_ALLOC(r->gq, (size_t)r->nb * (size_t)r->n);
+  AB_ALLOC(r->Jaq, nn);
+  AB_ALLOC(r->Jaqd, nn);
+  AB_ALLOC(work, 2 * nn + (size_t)r->n);
   AB_CHECK(invert(r->n, red->M, r->Minv, work) == 0, AB_E_SINGULAR,
            "the reduced modal mass matrix is singular: check the modes given to the reduction");
   AB_ALLOC(r->y, ny);
@@ -394,9 +527,33 @@ ab_status ab_coupling_rotor_create(ab_ctx *ctx, const ab_input_model *model, con
   AB_ALLOC(r->st_v, nbs);
   AB_ALLOC(r->hubv, 6 * (size_t)r->n);
   AB_ALLOC(r->lqP, 9 * nn);
+  {
+    const size_t m = 2 * (size_t)r->n, mn = m * (size_t)r->n;
+    r->nN = r->n * r->nb + r->ni;
+    AB_ALLOC(r->etd_X, m * m);
+    AB_ALLOC(r->etd_E, m * m);
+    AB_ALLOC(r->etd_E2, m * m);
+    AB_ALLOC(r->etd_phi, 4 * mn);
+    AB_ALLOC(r->etd_W, 4 * mn);
+    AB_ALLOC(r->etd_F1, mn);
+    AB_ALLOC(r->etd_F2, mn);
+    AB_ALLOC(r->etd_F3, mn);
+    AB_ALLOC(r->etd_P2, mn);
+    AB_ALLOC(r->etd_work, ab_coupling_etd_work_size(r->n));
+    AB_ALLOC(r->etd_ipiv, 6 * (size_t)r->n);
+    for (int j = 0; j < 4; j++) AB_ALLOC(r->etd_N[j], (size_t)r->nN);
+    AB_ALLOC(r->ya, ny);
+    AB_ALLOC(r->jac, ny * ny);
+    AB_ALLOC(r->sh_lu, ny * ny);
+    AB_ALLOC(r->sh_y0, ny);
+    AB_ALLOC(r->sh_f0, ny);
+    AB_ALLOC(r->sh_yp, ny);
+    AB_ALLOC(r->sh_fp, ny);
+    AB_ALLOC(r->sh_best, ny);
+    AB_ALLOC(r->sh_ipiv, ny);
+  }
   update_matrices(r);
   hub_vectors(r);
-  r->integ = choose_integrator(r);
   if (r->inflow && r->opts.inflow_cache) AB_TRY(inflow_cache_build(ctx, r));
   r->ctrl.collective = model->operating.collective;
   r->ctrl.cyclic_c = model->operating.cyclic_c;
@@ -405,6 +562,7 @@ ab_status ab_coupling_rotor_create(ab_ctx *ctx, const ab_input_model *model, con
   r->lambda_free = model->operating.mu * tan(model->operating.shaft_tilt);
   r->area = AB_PI * r->R * r->R;
   r->norm_T = r->rho * r->area * (r->Omega * r->R) * (r->Omega * r->R);
+  AB_TRY(integrator_setup(ctx, r)); /* at the operating point: the exponential integrators' aerodynamic part */
   *rotor = r;
   r = NULL;
 cleanup:
@@ -446,7 +604,8 @@ void ab_coupling_rotor_set_H(ab_coupling_rotor *r, double H) {
   if (H > 0.0) {
     r->H = H;
     update_matrices(r);
-    r->integ = choose_integrator(r);
+    /* a failure (the explicit integrator unstable at the new H) is reported by the next step */
+    (void)integrator_setup(NULL, r);
   }
   ab_coupling_rotor_history_reset(r);
 }
@@ -459,14 +618,15 @@ ab_status ab_coupling_rotor_set_omega(ab_ctx *ctx, ab_coupling_rotor *r, double 
   r->dt = r->dpsi / omega;
   r->norm_T = r->rho * r->area * (omega * r->R) * (omega * r->R);
   update_matrices(r);
-  r->integ = choose_integrator(r);
   ab_coupling_rotor_history_reset(r);
+  AB_TRY(integrator_setup(ctx, r));
 cleanup:
   return st;
 }
 void ab_coupling_rotor_restart(ab_coupling_rotor *r) { ab_coupling_rotor_history_reset(r); }
 void ab_coupling_rotor_set_aero(ab_coupling_rotor *r, int aero_on) {
   r->aero_on = aero_on;
+  (void)integrator_setup(NULL, r); /* the exponential integrators' aerodynamic part; a failure shows at the next step */
   ab_coupling_rotor_history_reset(r);
 }
 int ab_coupling_rotor_n_state(const ab_coupling_rotor *r) { return r->ny; }
@@ -619,17 +779,17 @@ ab_status ab_coupling_rhs(ab_ctx *ctx, ab_coupling_rotor *r, double psi, const d
         F[i] += -(ax * Au[i] + ay * Av[i] + az * Aw[i]) - wdz * Bv[i] + wdy * Bw[i] + 2.0 * r->Omega * wbz * Bu[i] -
                 2.0 * r->Omega * wbx * Bw[i];
     }
-    /* q'' = M~^-1 (F - Ct q' - Kt q) */
-    double *acc = r->qdd + (size_t)b * (size_t)n;
+    /* q'' = g + A21 q + A22 q', g = M~^-1 F (the forcing the exponential integrators take apart) */
+    double *acc = r->qdd + (size_t)b * (size_t)n, *gb = r->gq + (size_t)b * (size_t)n;
     for (int i = 0; i < n; i++) {
-      double g = F[i];
-      for (int j = 0; j < n; j++) g -= r->Ct[i + j * n] * qd[j] + r->Kt[i + j * n] * q[j];
-      dq[i] = qd[i];
-      r->yt_acc_tmp[i] = g;
+      double g = 0.0;
+      for (int j = 0; j < n; j++) g += r->Minv[i + j * n] * F[j];
+      gb[i] = g;
     }
     for (int i = 0; i < n; i++) {
-      double a2 = 0.0;
-      for (int j = 0; j < n; j++) a2 += r->Minv[i + j * n] * r->yt_acc_tmp[j];
+      double a2 = gb[i];
+      for (int j = 0; j < n; j++) a2 += r->A21[i + j * n] * q[j] + r->A22[i + j * n] * qd[j];
+      dq[i] = qd[i];
       dqd[i] = a2;
       acc[i] = a2;
     }
@@ -653,8 +813,7 @@ cleanup:
 }
 
 /* Steady inflow state x (ni) of the loads (CT, CMx, CMy) (uniform-pressure + linear-moment disk loading). */
-ab_status ab_coupling_inflow_steady(ab_ctx *ctx, ab_coupling_rotor *r, double ct, double cmx, double cmy,
-                                    double *x) {
+ab_status ab_coupling_inflow_steady(ab_ctx *ctx, ab_coupling_rotor *r, double ct, double cmx, double cmy, double *x) {
   ab_aero_inflow_flight fl = {r->mu, r->lambda_free};
   return ab_aero_inflow_steady_loads(ctx, r->inflow, &fl, ct, cmx, cmy, x, NULL);
 }
@@ -686,8 +845,8 @@ ab_status ab_coupling_rotor_init(ab_ctx *ctx, ab_coupling_rotor *r, double psi0,
     double *x = r->y + 2 * r->n * r->nb;
     for (int it = 0; it < 200; it++) {
       AB_TRY(ab_coupling_rhs(ctx, r, psi0, r->y, r->k1));
-      AB_TRY(ab_coupling_inflow_steady(ctx, r, r->ct_aero > 0.0 ? r->ct_aero : 0.0, r->ct_aero > 0.0 ? r->cmx_aero : 0.0,
-                                       r->ct_aero > 0.0 ? r->cmy_aero : 0.0,
+      AB_TRY(ab_coupling_inflow_steady(ctx, r, r->ct_aero > 0.0 ? r->ct_aero : 0.0,
+                                       r->ct_aero > 0.0 ? r->cmx_aero : 0.0, r->ct_aero > 0.0 ? r->cmy_aero : 0.0,
                                        r->yt));
       double dmax = 0.0;
       for (int i = 0; i < r->ni; i++) {
@@ -761,13 +920,142 @@ cleanup:
   return st;
 }
 
-/* push f into the derivative history ring (slot 0 newest) */
+/* push f (ny entries; ETD: the nN forcing entries) into the derivative history ring (slot 0 newest) */
 static void hist_push(ab_coupling_rotor *r, const double *f) {
   double *last = r->fh[3];
   for (int j = 3; j > 0; j--) r->fh[j] = r->fh[j - 1];
   r->fh[0] = last;
-  memcpy(r->fh[0], f, (size_t)r->ny * sizeof *f);
+  memcpy(r->fh[0], f, (size_t)(r->integ == AB_COUPLING_ETD ? r->nN : r->ny) * sizeof *f);
   if (r->nh < 4) r->nh++;
+}
+
+/* Forcing N = [g_b - Jaq q_b - Jaqd q'_b (b = 0 .. nb-1), inflow derivative] of the last rhs (at state y, dydt its
+ * output): what the exponential integrators do not propagate exactly. */
+static void gather_N(const ab_coupling_rotor *r, const double *y, const double *dydt, double *N) {
+  const int n = r->n, nq = n * r->nb;
+  for (int b = 0; b < r->nb; b++) {
+    const double *q = y + (size_t)b * 2 * (size_t)n, *qd = q + n, *g = r->gq + (size_t)b * (size_t)n;
+    double *Nb = N + (size_t)b * (size_t)n;
+    for (int i = 0; i < n; i++) Nb[i] = g[i];
+    for (int j = 0; j < n; j++) {
+      const double *Jq = r->Jaq + (size_t)j * n, *Jd = r->Jaqd + (size_t)j * n;
+      for (int i = 0; i < n; i++) Nb[i] -= Jq[i] * q[j] + Jd[i] * qd[j];
+    }
+  }
+  for (int i = 0; i < r->ni; i++) N[nq + i] = dydt[2 * nq + i];
+}
+
+/* out = per blade E z_b + sum_k c_k W_k g_b^(k) (E: m x m, W_k: m x n), inflow x + sum_k bi_k x'^(k), from the
+ * forcings Nk[k] (gather_N layout); out must not alias z. */
+static void etd_combine(const ab_coupling_rotor *r, const double *E, const double *z, int nt, const double *const *W,
+                        const double *c, const double *const *Nk, const double *bi, double *out) {
+  const int n = r->n, m = 2 * n;
+  for (int b = 0; b < r->nb; b++) {
+    const double *zb = z + (size_t)b * (size_t)m;
+    double *ob = out + (size_t)b * (size_t)m;
+    for (int i = 0; i < m; i++) ob[i] = 0.0;
+    for (int j = 0; j < m; j++) {
+      const double zj = zb[j], *Ej = E + (size_t)j * (size_t)m;
+      for (int i = 0; i < m; i++) ob[i] += Ej[i] * zj;
+    }
+    for (int k = 0; k < nt; k++) {
+      const double *g = Nk[k] + (size_t)b * (size_t)n;
+      for (int j = 0; j < n; j++) {
+        const double gj = c[k] * g[j], *Wj = W[k] + (size_t)j * (size_t)m;
+        for (int i = 0; i < m; i++) ob[i] += Wj[i] * gj;
+      }
+    }
+  }
+  const int nq = n * r->nb;
+  for (int i = 0; i < r->ni; i++) {
+    double x = z[2 * nq + i];
+    for (int k = 0; k < nt; k++) x += bi[k] * Nk[k][nq + i];
+    out[2 * nq + i] = x;
+  }
+}
+
+/* One step of the exponential integrators: ETD-AB4 when its history is complete, else ETDRK4 (its starter). */
+static ab_status step_etd(ab_ctx *ctx, ab_coupling_rotor *r) {
+  ab_status st = AB_OK;
+  const double h = r->dt, psi = r->psi, dp = r->dpsi;
+  double *y = r->y, *yt = r->yt;
+  const int ab = r->integ == AB_COUPLING_ETD;
+  AB_CHECK(r->etd_ok, AB_E_NUMERIC, "the exponential integrator has no valid weights at Omega = %g rad/s, H = %g",
+           r->Omega, r->H);
+  if (ab && r->hstale && r->hcur) {
+    AB_TRY(eval_current(ctx, r));
+    gather_N(r, y, r->k1, r->fh[0]);
+  }
+  r->hstale = 0;
+  if (ab && r->nh >= 3 && !r->hcur) {
+    AB_TRY(eval_current(ctx, r));
+    gather_N(r, y, r->k1, r->etd_N[0]);
+    hist_push(r, r->etd_N[0]);
+    r->hcur = 1;
+  }
+  if (ab && r->nh == 4 && r->hcur) {
+    const size_t mn = 2 * (size_t)r->n * (size_t)r->n;
+    const double *W[4] = {r->etd_W, r->etd_W + mn, r->etd_W + 2 * mn, r->etd_W + 3 * mn};
+    const double one[4] = {1.0, 1.0, 1.0, 1.0};
+    const double *Nk[4] = {r->fh[0], r->fh[1], r->fh[2], r->fh[3]};
+    etd_combine(r, r->etd_E, y, 4, W, one, Nk, r->etd_beta, yt);
+    AB_TRY(check_state(ctx, r, yt));
+    if (r->inflow_uniform) {
+      /* the algebraic inflow from the loads at the new blade state, then the evaluation there with it */
+      AB_TRY(ab_coupling_rhs(ctx, r, psi + dp, yt, r->k1));
+      AB_TRY(uniform_update(ctx, r, yt));
+    }
+    AB_TRY(ab_coupling_rhs(ctx, r, psi + dp, yt, r->k1));
+    memcpy(y, yt, (size_t)r->ny * sizeof *y);
+    gather_N(r, y, r->k1, r->etd_N[0]);
+    hist_push(r, r->etd_N[0]);
+    r->psi += dp;
+    r->time += h;
+    r->eval_ok = 1; /* the evaluation is at the accepted state: get() and the next step reuse it */
+  } else {
+    /* ETDRK4 (Cox & Matthews 2002, eqs 26): a = E2 u + P2 N_u, b = E2 u + P2 N_a, c = E2 a + P2 (2 N_b - N_u),
+     * u+ = E u + F1 N_u + 2 F2 (N_a + N_b) + F3 N_c; the inflow states (no linear part) take classical RK4 */
+    double **N = r->etd_N;
+    const double one = 1.0, hh = 0.5 * h;
+    AB_TRY(eval_current(ctx, r));
+    gather_N(r, y, r->k1, N[0]);
+    {
+      const double *W[1] = {r->etd_P2}, *Nk[1] = {N[0]};
+      etd_combine(r, r->etd_E2, y, 1, W, &one, Nk, &hh, r->ya);
+    }
+    AB_TRY(ab_coupling_rhs(ctx, r, psi + 0.5 * dp, r->ya, r->k2));
+    gather_N(r, r->ya, r->k2, N[1]);
+    {
+      const double *W[1] = {r->etd_P2}, *Nk[1] = {N[1]};
+      etd_combine(r, r->etd_E2, y, 1, W, &one, Nk, &hh, yt);
+    }
+    AB_TRY(ab_coupling_rhs(ctx, r, psi + 0.5 * dp, yt, r->k3));
+    gather_N(r, yt, r->k3, N[2]);
+    {
+      const double *W[2] = {r->etd_P2, r->etd_P2}, *Nk[2] = {N[2], N[0]};
+      const double c[2] = {2.0, -1.0}, bi[2] = {2.0 * hh, -hh};
+      etd_combine(r, r->etd_E2, r->ya, 2, W, c, Nk, bi, yt);
+    }
+    AB_TRY(ab_coupling_rhs(ctx, r, psi + dp, yt, r->k4));
+    gather_N(r, yt, r->k4, N[3]);
+    {
+      const double *W[4] = {r->etd_F1, r->etd_F2, r->etd_F2, r->etd_F3}, *Nk[4] = {N[0], N[1], N[2], N[3]};
+      const double c[4] = {1.0, 2.0, 2.0, 1.0}, bi[4] = {h / 6.0, h / 3.0, h / 3.0, h / 6.0};
+      etd_combine(r, r->etd_E, y, 4, W, c, Nk, bi, yt);
+    }
+    AB_TRY(check_state(ctx, r, yt));
+    if (ab) {
+      hist_push(r, N[0]); /* forcing at the state this step started from */
+      r->hcur = 0;
+    }
+    memcpy(y, yt, (size_t)r->ny * sizeof *y);
+    AB_TRY(uniform_update(ctx, r, y)); /* from the loads of the last stage (at psi + dpsi) */
+    r->psi += dp;
+    r->time += h;
+    r->eval_ok = 0;
+  }
+cleanup:
+  return st;
 }
 
 ab_status ab_coupling_rotor_step(ab_ctx *ctx, ab_coupling_rotor *r) {
@@ -775,6 +1063,8 @@ ab_status ab_coupling_rotor_step(ab_ctx *ctx, ab_coupling_rotor *r) {
   const int ny = r->ny;
   const double h = r->dt, psi = r->psi, dp = r->dpsi;
   double *y = r->y, *yt = r->yt;
+  if (r->integ == AB_COUPLING_ETD || r->integ == AB_COUPLING_ETDRK4) return step_etd(ctx, r);
+  AB_TRY(integrator_status(ctx, r));
   const int abm = r->integ == AB_COUPLING_ABM4;
   if (abm && r->hstale && r->hcur) {
     /* input_history REFRESH: the newest derivative again at the new inputs (free after a get) */
@@ -933,12 +1223,13 @@ static void root_loads(const ab_coupling_rotor *r, int b, double psib, double ou
   F[2] += -Awqdd - ex[2] * m + c2 * S1;
   /* M0 = sum (v f2 - w f1) */
   const double vf2 = -AB_DOT(z[VW], qdd) - ex[2] * Avq + c2 * Bvq;
-  const double wf1 = W2 * AB_DOT(z[WV], q) - 2.0 * W * AB_DOT(z[WU], qd) - AB_DOT(z[WV], qdd) - ex[1] * Awq - t.wdz * Bwq;
+  const double wf1 =
+      W2 * AB_DOT(z[WV], q) - 2.0 * W * AB_DOT(z[WU], qd) - AB_DOT(z[WV], qdd) - ex[1] * Awq - t.wdz * Bwq;
   /* M1 = sum (w f0 - p0 f2), p0 = x - e + u */
   const double wf0 = W2 * (Bwq + AB_DOT(z[WU], q)) + 2.0 * W * AB_DOT(z[WV], qd) - AB_DOT(z[WU], qdd) - ex[0] * Awq +
                      2.0 * W * t.wbz * Bwq;
-  const double p0f2 = -(Bwqdd - e * Awqdd) - ex[2] * (S1 - e * m) + c2 * (S2 - e * S1) - AB_DOT(z[UW], qdd) -
-                      ex[2] * Auq + c2 * Buq;
+  const double p0f2 =
+      -(Bwqdd - e * Awqdd) - ex[2] * (S1 - e * m) + c2 * (S2 - e * S1) - AB_DOT(z[UW], qdd) - ex[2] * Auq + c2 * Buq;
   /* M2 = sum (p0 f1 - v f0) */
   const double p0f1 = W2 * (Bvq - e * Avq) - 2.0 * W * (Buqd - e * Auqd) - (Bvqdd - e * Avqdd) - ex[1] * (S1 - e * m) -
                       t.wdz * (S2 - e * S1) + W2 * AB_DOT(z[UV], q) - 2.0 * W * AB_DOT(z[UU], qd) - AB_DOT(z[UV], qdd) -
@@ -1028,17 +1319,17 @@ ab_status ab_coupling_rotor_hub_direct(ab_ctx *ctx, ab_coupling_rotor *r, double
     const double c = cos(psib), s = sin(psib);
     const double *q = r->y + (size_t)b * 2 * (size_t)n, *qd = q + n, *qdd = r->qdd + (size_t)b * (size_t)n;
     /* one point load f (blade components) at blade position p, plus a couple m, in hub coordinates */
-#define AB_ADD_POINT(p, f, m)                                                                  \
-  do {                                                                                         \
-    const double P_[3] = {c * (p)[0] - s * (p)[1], s * (p)[0] + c * (p)[1], (p)[2]};           \
-    const double F_[3] = {c * (f)[0] - s * (f)[1], s * (f)[0] + c * (f)[1], (f)[2]};           \
-    const double M_[3] = {c * (m)[0] - s * (m)[1], s * (m)[0] + c * (m)[1], (m)[2]};           \
-    hub[0] += F_[0];                                                                           \
-    hub[1] += F_[1];                                                                           \
-    hub[2] += F_[2];                                                                           \
-    hub[3] += P_[1] * F_[2] - P_[2] * F_[1] + M_[0];                                           \
-    hub[4] += P_[2] * F_[0] - P_[0] * F_[2] + M_[1];                                           \
-    hub[5] += P_[0] * F_[1] - P_[1] * F_[0] + M_[2];                                           \
+#define AB_ADD_POINT(p, f, m)                                                        \
+  do {                                                                               \
+    const double P_[3] = {c * (p)[0] - s * (p)[1], s * (p)[0] + c * (p)[1], (p)[2]}; \
+    const double F_[3] = {c * (f)[0] - s * (f)[1], s * (f)[0] + c * (f)[1], (f)[2]}; \
+    const double M_[3] = {c * (m)[0] - s * (m)[1], s * (m)[0] + c * (m)[1], (m)[2]}; \
+    hub[0] += F_[0];                                                                 \
+    hub[1] += F_[1];                                                                 \
+    hub[2] += F_[2];                                                                 \
+    hub[3] += P_[1] * F_[2] - P_[2] * F_[1] + M_[0];                                 \
+    hub[4] += P_[2] * F_[0] - P_[0] * F_[2] + M_[1];                                 \
+    hub[5] += P_[0] * F_[1] - P_[1] * F_[0] + M_[2];                                 \
   } while (0)
     for (int k = 0; k < r->ns; k++) {
       const size_t at = (size_t)b * (size_t)r->ns + (size_t)k;

@@ -16,6 +16,7 @@ void ab_coupling_trim_opts_default(ab_coupling_trim_opts *o) {
   o->tol_beta = 1e-6;
   o->fd_step = 1e-4;
   o->max_step = 2.0 * AB_DEG;
+  o->continuation = 0.1;
   ab_coupling_periodic_opts_default(&o->periodic);
 }
 
@@ -60,41 +61,28 @@ static double scaled_norm(int nx, const double *res, const ab_coupling_trim_opts
   return m;
 }
 
-ab_status ab_coupling_trim(ab_ctx *ctx, ab_coupling_rotor *r, const ab_coupling_trim_opts *opts,
-                           ab_coupling_trim_result *out) {
+/* Newton / Broyden on the controls x (nx of them) at the rotor's flight condition, from x; J (nx x nx, row-major)
+ * is the Jacobian to start from when *have_jac, and is returned. Fills res, norm, the iterations, the averages. */
+static ab_status solve(ab_ctx *ctx, ab_coupling_rotor *r, const ab_coupling_trim_opts *o, int nx, double *x, double *J,
+                       int *have_jac, double *res, double *norm_out, int *iter_out, ab_coupling_rev *rev) {
   ab_status st = AB_OK;
-  ab_coupling_trim_opts o;
-  ab_coupling_rev rev;
-  double x[3], res[3], J[9], xn[3], rn[3], dx[3];
-  AB_CHECK(r && out, AB_E_USAGE, "ab_coupling_trim: NULL argument");
-  if (opts)
-    o = *opts;
-  else
-    ab_coupling_trim_opts_default(&o);
-  memset(out, 0, sizeof *out);
-  AB_CHECK(o.ct > 0.0 && o.tol_ct > 0.0 && o.tol_beta > 0.0 && o.fd_step > 0.0 && o.max_step > 0.0, AB_E_USAGE,
-           "trim: the thrust target and tolerances must be > 0 (ct %g, tol_ct %g, tol_beta %g, fd_step %g)", o.ct,
-           o.tol_ct, o.tol_beta, o.fd_step);
-  const int wt = o.wind_tunnel < 0 ? (r->mu > 0.0) : o.wind_tunnel;
-  const int nx = wt ? 3 : 1;
-  x[0] = r->ctrl.collective;
-  x[1] = r->ctrl.cyclic_c;
-  x[2] = r->ctrl.cyclic_s;
+  double xn[3], rn[3], dx[3];
+  int iter = 0, need_jac = !*have_jac;
   memcpy(r->ytrim, r->y, (size_t)r->ny * sizeof *r->y);
-  AB_TRY(eval(ctx, r, &o, nx, x, res, &rev));
+  AB_TRY(eval(ctx, r, o, nx, x, res, rev));
   memcpy(r->ytrim, r->y, (size_t)r->ny * sizeof *r->y);
-  int iter = 0, need_jac = 1;
-  double norm = scaled_norm(nx, res, &o);
-  while (norm > 1.0 && iter < o.max_iter) {
+  double norm = scaled_norm(nx, res, o);
+  while (norm > 1.0 && iter < o->max_iter) {
     if (need_jac) {
       for (int j = 0; j < nx; j++) {
         double xp[3] = {x[0], x[1], x[2]}, rp[3];
         ab_coupling_rev rv;
-        xp[j] += o.fd_step;
-        AB_TRY(eval(ctx, r, &o, nx, xp, rp, &rv));
-        for (int i = 0; i < nx; i++) J[i * nx + j] = (rp[i] - res[i]) / o.fd_step;
+        xp[j] += o->fd_step;
+        AB_TRY(eval(ctx, r, o, nx, xp, rp, &rv));
+        for (int i = 0; i < nx; i++) J[i * nx + j] = (rp[i] - res[i]) / o->fd_step;
       }
       need_jac = 0;
+      *have_jac = 1;
     }
     double mres[3] = {-res[0], -res[1], -res[2]};
     AB_CHECK(solve_small(nx, J, mres, dx) == 0, AB_E_NO_CONVERGENCE,
@@ -103,13 +91,13 @@ ab_status ab_coupling_trim(ab_ctx *ctx, ab_coupling_rotor *r, const ab_coupling_
              x[0] / AB_DEG);
     double big = 0.0;
     for (int i = 0; i < nx; i++) big = fmax(big, fabs(dx[i]));
-    if (big > o.max_step)
-      for (int i = 0; i < nx; i++) dx[i] *= o.max_step / big;
+    if (big > o->max_step)
+      for (int i = 0; i < nx; i++) dx[i] *= o->max_step / big;
     for (int i = 0; i < nx; i++) xn[i] = x[i] + dx[i];
     for (int i = nx; i < 3; i++) xn[i] = x[i];
-    AB_TRY(eval(ctx, r, &o, nx, xn, rn, &rev));
+    AB_TRY(eval(ctx, r, o, nx, xn, rn, rev));
     iter++;
-    const double nn = scaled_norm(nx, rn, &o);
+    const double nn = scaled_norm(nx, rn, o);
     /* Broyden: J += (dr - J dx) dx^T / (dx^T dx) */
     double dd = 0.0;
     for (int i = 0; i < nx; i++) dd += dx[i] * dx[i];
@@ -127,6 +115,63 @@ ab_status ab_coupling_trim(ab_ctx *ctx, ab_coupling_rotor *r, const ab_coupling_
     norm = nn;
     memcpy(r->ytrim, r->y, (size_t)r->ny * sizeof *r->y);
   }
+cleanup:
+  *norm_out = scaled_norm(nx, res, o);
+  *iter_out = iter;
+  return st;
+}
+
+ab_status ab_coupling_trim(ab_ctx *ctx, ab_coupling_rotor *r, const ab_coupling_trim_opts *opts,
+                           ab_coupling_trim_result *out) {
+  ab_status st = AB_OK;
+  ab_coupling_trim_opts o;
+  ab_coupling_rev rev;
+  double x[3], res[3] = {0, 0, 0}, J[9], norm = INFINITY;
+  int iter = 0, have_jac = 0, nx = 1;
+  AB_CHECK(r && out, AB_E_USAGE, "ab_coupling_trim: NULL argument");
+  if (opts)
+    o = *opts;
+  else
+    ab_coupling_trim_opts_default(&o);
+  memset(out, 0, sizeof *out);
+  memset(&rev, 0, sizeof rev);
+  AB_CHECK(o.ct > 0.0 && o.tol_ct > 0.0 && o.tol_beta > 0.0 && o.fd_step > 0.0 && o.max_step > 0.0, AB_E_USAGE,
+           "trim: the thrust target and tolerances must be > 0 (ct %g, tol_ct %g, tol_beta %g, fd_step %g)", o.ct,
+           o.tol_ct, o.tol_beta, o.fd_step);
+  /* the monodromy of one periodic solve serves the next ones (controls change little between evaluations) */
+  o.periodic.reuse_jacobian = 1;
+  const double mu = r->mu, lf = r->lambda_free;
+  const int wt = o.wind_tunnel < 0 ? (mu > 0.0) : o.wind_tunnel;
+  nx = wt ? 3 : 1;
+  x[0] = r->ctrl.collective;
+  x[1] = r->ctrl.cyclic_c;
+  x[2] = r->ctrl.cyclic_s;
+  /* continuation in advance ratio: trims at mu_k = k dmu (k = 1, 2, ...) before mu, each started from the previous
+   * one's controls, state and Jacobian (extrapolated linearly in mu), so that the first periodic solve never
+   * starts from the untrimmed, stalled (possibly not periodic) forward-flight rotor */
+  const int stages = wt && o.continuation > 0.0 && mu > o.continuation ? (int)ceil(mu / o.continuation - 1e-9) : 1;
+  double xprev[3] = {x[0], x[1], x[2]}, muprev = -1.0;
+  for (int k = 1; k <= stages; k++) {
+    const double mk = k == stages ? mu : mu * k / stages;
+    ab_coupling_rotor_set_flight(r, mk, lf * (mu > 0.0 ? mk / mu : 1.0));
+    if (k > 2 && muprev >= 0.0) {
+      const double x1[3] = {x[0], x[1], x[2]};
+      const double f = (mk - mu * (k - 1) / stages) / (mu * (k - 1) / stages - muprev);
+      for (int i = 0; i < 3; i++) x[i] = x1[i] + f * (x1[i] - xprev[i]);
+      memcpy(xprev, x1, sizeof xprev);
+    } else {
+      memcpy(xprev, x, sizeof xprev);
+    }
+    muprev = k > 1 ? mu * (k - 1) / stages : 0.0;
+    int it = 0;
+    st = solve(ctx, r, &o, nx, x, J, &have_jac, res, &norm, &it, &rev);
+    iter += it;
+    AB_TRY(st);
+    AB_CHECK(norm <= 1.0 || k == stages, AB_E_NO_CONVERGENCE,
+             "trim did not converge at the continuation point mu = %.3g on the way to mu = %.3g: CT - target = %.3g, "
+             "beta_1c = %.3g deg, beta_1s = %.3g deg",
+             mk, mu, res[0], res[1] / AB_DEG, res[2] / AB_DEG);
+  }
   out->iterations = iter;
   for (int i = 0; i < 3; i++) out->residual[i] = i < nx ? res[i] : 0.0;
   out->residual_norm = norm;
@@ -139,5 +184,11 @@ ab_status ab_coupling_trim(ab_ctx *ctx, ab_coupling_rotor *r, const ab_coupling_
            iter, res[0], o.tol_ct, nx == 3 ? res[1] / AB_DEG : 0.0, nx == 3 ? res[2] / AB_DEG : 0.0,
            o.tol_beta / AB_DEG);
 cleanup:
+  if (st != AB_OK && out) {
+    out->iterations = iter;
+    for (int i = 0; i < 3; i++) out->residual[i] = i < nx ? res[i] : 0.0;
+    out->residual_norm = norm;
+    out->rev = rev;
+  }
   return st;
 }

@@ -7,7 +7,6 @@
  * "rigid hinged blade nu^2 = 1 + 3e/(2(1-e))" at e = 0), Ke~ = 0.
  * SPDX-License-Identifier: GPL-2.0-or-later */
 #include "ab_test.h"
-
 #include "coupling/ab_coupling.h"
 
 #define NB 4
@@ -123,10 +122,11 @@ static void test_hover_trim(ab_ctx *ctx, const ab_input_model *model, const ab_m
     }
     const double lam = sqrt(CT[i] / 2.0);
     const double th0 = 6.0 * CT[i] / (sigma_() * CLA) + 1.5 * lam;
-    printf("hover CT %.4f: collective %.5f deg (closed form %.5f), coning %.5f deg (closed form %.5f), lambda %.6f "
-           "(%.6f), %d iterations, %d revs\n",
-           CT[i], tr.controls.collective / AB_DEG, th0 / AB_DEG, tr.rev.beta0 / AB_DEG,
-           LOCK * (th0 / 8.0 - lam / 6.0) / AB_DEG, tr.rev.lambda_mean, lam, tr.iterations, tr.rev.revs);
+    printf(
+        "hover CT %.4f: collective %.5f deg (closed form %.5f), coning %.5f deg (closed form %.5f), lambda %.6f "
+        "(%.6f), %d iterations, %d revs\n",
+        CT[i], tr.controls.collective / AB_DEG, th0 / AB_DEG, tr.rev.beta0 / AB_DEG,
+        LOCK * (th0 / 8.0 - lam / 6.0) / AB_DEG, tr.rev.lambda_mean, lam, tr.iterations, tr.rev.revs);
     /* Johnson, Helicopter Theory (1980) sec. 2.4 / 5.2 (blade-element momentum, uniform inflow, small angles):
      * 1 % (issue 6 acceptance) */
     AB_TEST_REL(tr.controls.collective, th0, 0.01, "hover trimmed collective vs 6 CT/(sigma a) + 3/2 sqrt(CT/2)");
@@ -139,7 +139,6 @@ static void test_hover_trim(ab_ctx *ctx, const ab_input_model *model, const ab_m
   }
   ab_coupling_rotor_destroy(&rot);
 }
-
 
 /* Exact periodic solution of the classical linear flap equation of the centrally hinged rigid blade
  * (Johnson, Helicopter Theory (1980) sec. 5.3-5.4: small angles, uniform inflow lambda, no reverse-flow
@@ -168,9 +167,11 @@ static void flap_harmonic_balance(double mu, double lam, double g, double t0, do
       ddphi[2 * k] = -k * k * sin(k * p);
     }
     const double th = t0 + t1c * c + t1s * s;
-    const double f = 0.5 * g * (th * (0.25 + 2.0 / 3.0 * mu * s + 0.5 * mu * mu * s * s) - lam * (1.0 / 3.0 + 0.5 * mu * s));
+    const double f =
+        0.5 * g * (th * (0.25 + 2.0 / 3.0 * mu * s + 0.5 * mu * mu * s * s) - lam * (1.0 / 3.0 + 0.5 * mu * s));
     for (int j = 0; j < NU; j++) {
-      const double Rj = ddphi[j] + phi[j] + 0.5 * g * (dphi[j] * (0.25 + mu * s / 3.0) + mu * c * phi[j] * (1.0 / 3.0 + 0.5 * mu * s));
+      const double Rj = ddphi[j] + phi[j] +
+                        0.5 * g * (dphi[j] * (0.25 + mu * s / 3.0) + mu * c * phi[j] * (1.0 / 3.0 + 0.5 * mu * s));
       for (int i = 0; i < NU; i++) A[i * NU + j] += phi[i] * Rj;
     }
     for (int i = 0; i < NU; i++) b[i] += phi[i] * f;
@@ -231,15 +232,16 @@ static void test_forward_flight(ab_ctx *ctx, const ab_input_model *model, const 
     }
     const double lam = rev.lambda_mean, g = LOCK;
     const double b0 = g * (c.collective * (1 + mu * mu) / 8.0 + mu * c.cyclic_s / 6.0 - lam / 6.0);
-    const double b1c = -(8.0 / 3.0) * mu * (c.collective - 0.75 * lam + 0.75 * mu * c.cyclic_s) / (1 - mu * mu / 2) -
-                       c.cyclic_s;
+    const double b1c =
+        -(8.0 / 3.0) * mu * (c.collective - 0.75 * lam + 0.75 * mu * c.cyclic_s) / (1 - mu * mu / 2) - c.cyclic_s;
     const double b1s = -(4.0 / 3.0) * mu * b0 / (1 + mu * mu / 2) + c.cyclic_c;
     double hb[2 * NH + 1];
     flap_harmonic_balance(mu, lam, g, c.collective, c.cyclic_c, c.cyclic_s, hb);
-    printf("mu %.1f: beta0 %.5f beta1c %.5f beta1s %.5f deg; harmonic balance %.5f %.5f %.5f; first-harmonic formula "
-           "%.5f %.5f %.5f; lambda %.6f, %d revs\n",
-           mu, rev.beta0 / AB_DEG, rev.beta1c / AB_DEG, rev.beta1s / AB_DEG, hb[0] / AB_DEG, hb[1] / AB_DEG,
-           hb[2] / AB_DEG, b0 / AB_DEG, b1c / AB_DEG, b1s / AB_DEG, lam, rev.revs);
+    printf(
+        "mu %.1f: beta0 %.5f beta1c %.5f beta1s %.5f deg; harmonic balance %.5f %.5f %.5f; first-harmonic formula "
+        "%.5f %.5f %.5f; lambda %.6f, %d revs\n",
+        mu, rev.beta0 / AB_DEG, rev.beta1c / AB_DEG, rev.beta1s / AB_DEG, hb[0] / AB_DEG, hb[1] / AB_DEG,
+        hb[2] / AB_DEG, b0 / AB_DEG, b1c / AB_DEG, b1s / AB_DEG, lam, rev.revs);
     /* 2 % (issue 6 acceptance) against the exact solution of the classical flap equation; the simulation's
      * exact inflow angle and reverse-flow lift differ from its small-angle aerodynamics by up to 1.3 % at mu = 0.3 */
     AB_TEST_REL(rev.beta0, hb[0], 0.02, "beta_0 vs classical flap equation");
@@ -263,10 +265,11 @@ static void test_forward_flight(ab_ctx *ctx, const ab_input_model *model, const 
     st = ab_coupling_trim(ctx, rot, &to, &tr);
     AB_TEST_CHECK(st == AB_OK && tr.converged, "wind-tunnel trim mu = 0.2 converged (%s, %d iterations)",
                   ab_status_name(st), tr.iterations);
-    printf("wind-tunnel trim mu 0.2 CT 0.006: theta0 %.4f theta1c %.4f theta1s %.4f deg, beta1c %.2e beta1s %.2e "
-           "rad, %d iterations\n",
-           tr.controls.collective / AB_DEG, tr.controls.cyclic_c / AB_DEG, tr.controls.cyclic_s / AB_DEG,
-           tr.rev.beta1c, tr.rev.beta1s, tr.iterations);
+    printf(
+        "wind-tunnel trim mu 0.2 CT 0.006: theta0 %.4f theta1c %.4f theta1s %.4f deg, beta1c %.2e beta1s %.2e "
+        "rad, %d iterations\n",
+        tr.controls.collective / AB_DEG, tr.controls.cyclic_c / AB_DEG, tr.controls.cyclic_s / AB_DEG, tr.rev.beta1c,
+        tr.rev.beta1s, tr.iterations);
     /* zero first-harmonic flapping to the trim tolerance (options, 1e-6 rad) */
     AB_TEST_NEAR(tr.rev.beta1c, 0.0, to.tol_beta, "wind-tunnel trim beta_1c");
     AB_TEST_NEAR(tr.rev.beta1s, 0.0, to.tol_beta, "wind-tunnel trim beta_1s");
@@ -285,7 +288,9 @@ static void test_forward_flight(ab_ctx *ctx, const ab_input_model *model, const 
 static void test_order(ab_ctx *ctx, const ab_input_model *model, const ab_modal_reduced *red,
                        ab_coupling_integrator integ) {
   double val[3];
-  const double dpsi[3] = {12.0 * AB_DEG, 6.0 * AB_DEG, 3.0 * AB_DEG};
+  /* ETD-AB4's errors are 10 times smaller here and still pre-asymptotic at 12 deg (30 steps per revolution) */
+  const double d0 = integ == AB_COUPLING_ETD ? 6.0 : 12.0;
+  const double dpsi[3] = {d0 * AB_DEG, 0.5 * d0 * AB_DEG, 0.25 * d0 * AB_DEG};
   for (int i = 0; i < 3; i++) {
     ab_coupling_rotor *rot = NULL;
     ab_coupling_opts o;
@@ -316,9 +321,10 @@ static void test_order(ab_ctx *ctx, const ab_input_model *model, const ab_modal_
     ab_coupling_rotor_destroy(&rot);
   }
   const double ratio = (val[0] - val[1]) / (val[1] - val[2]);
-  printf("integrator %s: q(0) at dpsi 12, 6, 3 deg: %.12g %.12g %.12g, error ratio %.3f (fourth order: 16)\n",
-         integ == AB_COUPLING_RK4 ? "RK4" : "ABM4", val[0], val[1], val[2], ratio);
-  /* RK4 and ABM4 are fourth order: ratio 2^4 = 16 in the asymptotic range; +-25 % for the pre-asymptotic terms */
+  printf("integrator %s: q(0) at dpsi %g, %g, %g deg: %.12g %.12g %.12g, error ratio %.3f (fourth order: 16)\n",
+         ab_coupling_integrator_name(integ), d0, 0.5 * d0, 0.25 * d0, val[0], val[1], val[2], ratio);
+  /* RK4, ABM4, ETD-AB4 and ETDRK4 are fourth order: ratio 2^4 = 16 in the asymptotic range; +-25 % for the
+   * pre-asymptotic terms */
   AB_TEST_CHECK(ratio > 12.0 && ratio < 20.0, "error ratio %.3f within [12, 20]", ratio);
 }
 
@@ -333,8 +339,8 @@ static void test_energy(ab_ctx *ctx, const ab_input_model *model) {
   o.integrator = AB_COUPLING_AUTO;
   ab_status st = red ? ab_coupling_rotor_create(ctx, model, red, &o, &rot) : AB_E_NOMEM;
   AB_TEST_CHECK(st == AB_OK, "energy rotor create");
-  /* undamped modes: ABM4-PECE would amplify them (its stability region misses the imaginary axis) */
-  AB_TEST_CHECK(rot && ab_coupling_rotor_integrator(rot) == AB_COUPLING_RK4, "AUTO keeps RK4 for undamped modes");
+  /* the default exponential integrator propagates the unforced modal system by its exact exponential */
+  AB_TEST_CHECK(rot && ab_coupling_rotor_integrator(rot) == AB_COUPLING_ETD, "AUTO is the exponential integrator");
   if (st == AB_OK) {
     ab_coupling_rotor_set_aero(rot, 0);
     st = ab_coupling_rotor_init(ctx, rot, 0.0, 0);
@@ -354,7 +360,7 @@ static void test_energy(ab_ctx *ctx, const ab_input_model *model) {
     const double E1 = ab_coupling_rotor_energy(rot);
     printf("energy: E0 %.12g J, after 100 revs %.12g J, relative drift %.3e\n", E0, E1, fabs(E1 - E0) / E0);
     AB_TEST_CHECK(st == AB_OK, "free vibration ran");
-    /* issue 6 acceptance: drift < 1e-6 (RK4 amplification 1 - (omega h)^6 / 72 per step: 5e-7 here) */
+    /* drift < 1e-6 (coupling/README.md); the exponential propagation is exact up to round-off */
     AB_TEST_NEAR((E1 - E0) / E0, 0.0, 1e-6, "energy drift over 100 revolutions");
   }
   ab_coupling_rotor_destroy(&rot);
@@ -444,7 +450,8 @@ static void test_hub_inertia(ab_ctx *ctx, const ab_input_model *model, const ab_
       st = ab_coupling_rotor_step(ctx, rot);
       if (st == AB_OK) st = ab_coupling_rotor_get(ctx, rot, &out);
       const double psi = ab_coupling_rotor_psi(rot), beta = out.tip_w[0] / RADIUS;
-      const double exact = kase == 0 ? -(p / OMEGA) * psi * sin(psi) : -1.5 * a / (OMEGA * OMEGA * RADIUS) * (1 - cos(psi));
+      const double exact =
+          kase == 0 ? -(p / OMEGA) * psi * sin(psi) : -1.5 * a / (OMEGA * OMEGA * RADIUS) * (1 - cos(psi));
       worst = fmax(worst, fabs(beta - exact));
       scale = fmax(scale, fabs(exact));
     }
@@ -452,8 +459,8 @@ static void test_hub_inertia(ab_ctx *ctx, const ab_input_model *model, const ab_
     printf("hub %s: max |beta - exact| %.3e rad (scale %.3e)\n", kase == 0 ? "roll rate" : "vertical acceleration",
            worst, scale);
     /* RK4 at 1 deg: 1e-6 of the response */
-    AB_TEST_NEAR(worst / scale, 0.0, 1e-6, kase == 0 ? "gyroscopic flapping under a hub roll rate"
-                                                     : "coning under a vertical hub acceleration");
+    AB_TEST_NEAR(worst / scale, 0.0, 1e-6,
+                 kase == 0 ? "gyroscopic flapping under a hub roll rate" : "coning under a vertical hub acceleration");
     ab_coupling_rotor_destroy(&rot);
   }
 }
@@ -496,8 +503,10 @@ static void test_errors(ab_ctx *ctx, const ab_input_model *model, const ab_modal
   if (st == AB_OK) ab_coupling_rotor_set_controls(rot, &c8);
   if (st == AB_OK) st = ab_coupling_rotor_init(ctx, rot, 0.0, 1);
   if (st == AB_OK) st = ab_coupling_trim(ctx, rot, &to, &tr);
-  AB_TEST_CHECK(st == AB_E_NO_CONVERGENCE && !tr.converged, "unreachable trim target: AB_E_NO_CONVERGENCE (%s, %d "
-                "iterations, collective %g deg)", ab_status_name(st), tr.iterations, tr.controls.collective / AB_DEG);
+  AB_TEST_CHECK(st == AB_E_NO_CONVERGENCE && !tr.converged,
+                "unreachable trim target: AB_E_NO_CONVERGENCE (%s, %d "
+                "iterations, collective %g deg)",
+                ab_status_name(st), tr.iterations, tr.controls.collective / AB_DEG);
   print_errors(ctx);
   AB_TEST_CHECK(has_message(ctx, "trim did not converge in 3 iterations: CT - target ="), "trim failure message");
   /* periodic state that cannot settle in one revolution */
@@ -506,6 +515,7 @@ static void test_errors(ab_ctx *ctx, const ab_input_model *model, const ab_modal
   ab_coupling_rev rev;
   ab_coupling_periodic_opts_default(&po);
   po.max_revs = 1;
+  po.method = AB_COUPLING_PERIODIC_FIXED; /* the revolution limit of the fixed-point iteration */
   ab_coupling_rotor_set_flight(rot, 0.3, 0.0);
   if (rot) st = ab_coupling_rotor_init(ctx, rot, 0.0, 0);
   if (rot) st = ab_coupling_rotor_periodic(ctx, rot, &po, &rev);
@@ -547,6 +557,8 @@ int main(void) {
   test_forward_flight(ctx, model, red);
   test_order(ctx, model, red, AB_COUPLING_RK4);
   test_order(ctx, model, red, AB_COUPLING_ABM4);
+  test_order(ctx, model, red, AB_COUPLING_ETD);
+  test_order(ctx, model, red, AB_COUPLING_ETDRK4);
   test_energy(ctx, model);
   test_hub(ctx, model, red);
   test_hub_inertia(ctx, model, red);

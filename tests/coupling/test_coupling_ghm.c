@@ -3,7 +3,6 @@
  * (seed 004 fig 9: the steady tip deflection decreases monotonically with H) and a short simulation.
  * SPDX-License-Identifier: GPL-2.0-or-later */
 #include "ab_test.h"
-
 #include "coupling/ab_coupling.h"
 #include "coupling/coupling_impl.h"
 
@@ -24,6 +23,7 @@ static void test_extrapolation(ab_ctx *ctx, const ab_input_model *model, const a
     ab_coupling_periodic_opts po;
     ab_coupling_periodic_opts_default(&po);
     po.extrapolate = pass == 0 ? 6 : 0;
+    po.method = AB_COUPLING_PERIODIC_FIXED; /* the extrapolation belongs to the fixed-point iteration */
     po.max_revs = 1000;
     po.tol = 1e-9;
     ab_status st = ab_coupling_rotor_create(ctx, model, red, NULL, &rot);
@@ -44,7 +44,7 @@ static void test_extrapolation(ab_ctx *ctx, const ab_input_model *model, const a
   AB_TEST_CHECK(rv[0].revs < rv[1].revs, "extrapolation saves revolutions (%d < %d)", rv[0].revs, rv[1].revs);
 }
 
-/* AUTO integrator on the damped GHM: ABM4 (half the evaluations of RK4), same periodic state as RK4. */
+/* AUTO integrator (the exponential ETD-AB4, one evaluation per step) on the GHM: the periodic state of RK4. */
 static void test_abm4(ab_ctx *ctx, const ab_input_model *model, const ab_modal_reduced *red) {
   ab_coupling_rev rv[2];
   for (int pass = 0; pass < 2; pass++) {
@@ -64,19 +64,19 @@ static void test_abm4(ab_ctx *ctx, const ab_input_model *model, const ab_modal_r
     AB_TEST_CHECK(st == AB_OK, "GHM mu 0.2 periodic with %s (%s)", pass ? "RK4" : "AUTO", ab_status_name(st));
     if (st != AB_OK) print_errors(ctx);
     if (pass == 0)
-      AB_TEST_CHECK(rot && ab_coupling_rotor_integrator(rot) == AB_COUPLING_ABM4,
-                    "AUTO chooses ABM4 for the damped GHM modes at 2 deg");
+      AB_TEST_CHECK(rot && ab_coupling_rotor_integrator(rot) == AB_COUPLING_ETD, "AUTO is the exponential integrator");
     ab_coupling_rotor_destroy(&rot);
     if (st != AB_OK) return;
   }
-  printf("GHM mu 0.2: ABM4 CT %.9f beta1c %.7f beta1s %.7f deg; RK4 CT %.9f beta1c %.7f beta1s %.7f deg\n", rv[0].ct,
+  printf("GHM mu 0.2: ETD CT %.9f beta1c %.7f beta1s %.7f deg; RK4 CT %.9f beta1c %.7f beta1s %.7f deg\n", rv[0].ct,
          rv[0].beta1c / AB_DEG, rv[0].beta1s / AB_DEG, rv[1].ct, rv[1].beta1c / AB_DEG, rv[1].beta1s / AB_DEG);
-  /* two fourth-order integrators at dpsi = 2 deg agree to their truncation error; the reverse-flow region's
-   * non-smooth section loads lower the observed order in forward flight (measured: CT 5e-6, flapping 5e-5 of
-   * beta_0): 2e-5 on CT, 2e-4 of beta_0 on the first harmonics */
-  AB_TEST_REL(rv[0].ct, rv[1].ct, 2e-5, "ABM4 vs RK4 periodic CT");
-  AB_TEST_NEAR(rv[0].beta1c, rv[1].beta1c, 2e-4 * fabs(rv[1].beta0), "ABM4 vs RK4 periodic beta_1c");
-  AB_TEST_NEAR(rv[0].beta1s, rv[1].beta1s, 2e-4 * fabs(rv[1].beta0), "ABM4 vs RK4 periodic beta_1s");
+  /* two fourth-order integrators at dpsi = 2 deg agree to their truncation error; at these untrimmed controls the
+   * retreating side stalls and the reverse-flow region's non-smooth section loads lower the observed order
+   * (measured: CT 2.2e-5, flapping 2.5e-4 of beta_0): 5e-5 on CT, 5e-4 of beta_0 on the first harmonics;
+   * test_coupling_robust compares both with the converged RK4 at 0.25 deg near trim (1e-6) */
+  AB_TEST_REL(rv[0].ct, rv[1].ct, 5e-5, "ETD vs RK4 periodic CT");
+  AB_TEST_NEAR(rv[0].beta1c, rv[1].beta1c, 5e-4 * fabs(rv[1].beta0), "ETD vs RK4 periodic beta_1c");
+  AB_TEST_NEAR(rv[0].beta1s, rv[1].beta1s, 5e-4 * fabs(rv[1].beta0), "ETD vs RK4 periodic beta_1s");
 }
 
 /* The station tables of the inflow (opts.inflow_cache) and the once-per-blade velocity composition reproduce the
@@ -122,7 +122,11 @@ static void test_velocity(void) {
   double worst = 0.0;
   for (int t = 0; t < 200; t++) {
     const double u = t * 0.61803398875;
-    ab_aero_flight fl = {40.0, 5.0, 0.3 * fmod(u, 1.0), 0.02 * sin(u), {0.1 * sin(3 * u), 0.2 * cos(u), 0.05},
+    ab_aero_flight fl = {40.0,
+                         5.0,
+                         0.3 * fmod(u, 1.0),
+                         0.02 * sin(u),
+                         {0.1 * sin(3 * u), 0.2 * cos(u), 0.05},
                          {1.0 * cos(2 * u), -0.5, 0.3 * sin(u)}};
     ab_aero_motion m = {0.04 * cos(u), 0.3 * sin(5 * u), -0.2, 0.05 * cos(7 * u), 0.01, 0.02};
     const double psi = 7.0 * u, r = 0.5 + 4.0 * fmod(3 * u, 1.0);

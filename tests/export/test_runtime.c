@@ -244,7 +244,7 @@ static void test_input_history(ab_ctx *ctx) {
   const double dt0 = ab_coupling_runtime_dt(rt);
   const ab_coupling_integrator auto_integ = ab_coupling_rotor_integrator(ab_coupling_runtime_rotor(rt));
   ab_coupling_runtime_destroy(&rt);
-  AB_TEST_CHECK(auto_integ == AB_COUPLING_ABM4, "the GHM export integrates with ABM4 at its step (%s)",
+  AB_TEST_CHECK(auto_integ == AB_COUPLING_ETD, "the GHM export integrates with the exponential ETD at its step (%s)",
                 ab_coupling_integrator_name(auto_integ));
   const size_t nh = (size_t)(2 * spr + 1) * 6;
   enum { NREF = 2, NRUN = 5 };

@@ -217,11 +217,23 @@ static void trim_no_convergence(ab_ctx *ctx, const ab_input_model *m) {
   if (st == AB_OK) {
     ab_coupling_periodic_opts_default(&po);
     po.max_revs = 1;
+    po.method = AB_COUPLING_PERIODIC_FIXED;
     st = ab_coupling_rotor_periodic(ctx, rot, &po, &rev);
     show(ctx, "periodic max_revs 1");
     AB_TEST_CHECK(st == AB_E_NO_CONVERGENCE, "periodic state in 1 revolution: %s, expected AB_E_NO_CONVERGENCE",
                   ab_status_name(st));
     AB_TEST_CHECK(has_message(ctx, "periodic"), "periodic message names the periodic state");
+    /* Newton shooting alone, one iteration, an unreachable tolerance */
+    ab_ctx_clear(ctx);
+    ab_coupling_rotor_init(ctx, rot, 0.0, 1);
+    po.method = AB_COUPLING_PERIODIC_NEWTON;
+    po.newton_max = 1;
+    po.tol = 1e-30;
+    st = ab_coupling_rotor_periodic(ctx, rot, &po, &rev);
+    show(ctx, "periodic newton_max 1");
+    AB_TEST_CHECK(st == AB_E_NO_CONVERGENCE && rev.newton == 1 && rev.n_res == 2,
+                  "Newton shooting, 1 iteration: %s after %d iterations", ab_status_name(st), rev.newton);
+    AB_TEST_CHECK(has_message(ctx, "and Newton shooting"), "the message names Newton shooting");
     ab_ctx_clear(ctx);
     ab_coupling_rotor_init(ctx, rot, 0.0, 1);
     ab_coupling_trim_opts_default(&to);

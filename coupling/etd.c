@@ -1,0 +1,166 @@
+/* Exponential integrators of the modal rotor loop: the matrix exponential, the phi functions of the linear
+ * structural system, and the weights of the exponential Adams-Bashforth (ETD-AB4) and exponential Runge-Kutta
+ * (ETDRK4, Cox & Matthews 2002) steps. docs/theory.md "Exponential integration" has the derivation.
+ * SPDX-License-Identifier: GPL-2.0-or-later
+ *
+ * Per blade the state z = [q; q'] obeys z' = A z + Bt g(t, z) with the linear part
+ *     A = [0, I; -M~^-1 K~ + Jq, -M~^-1 (C~ + Omega G~) + Jqd],  Bt = [0; I],
+ * the structure with the azimuth-averaged aerodynamic stiffness Jq and damping Jqd of the blade (rotor.c), and g the
+ * rest of M~^-1 F (aerodynamic and hub forcing) after Jq q + Jqd q',
+ * so that z(t + h) = e^{hA} z(t) + h int_0^1 e^{(1 - s) hA} Bt g(t + s h) ds exactly. The structure is propagated
+ * exactly for any kept mode and step; only g is approximated (a cubic through the last four values: ETD-AB4,
+ * one evaluation per step; or the four stages of ETDRK4). With int_0^1 e^{(1-s)X} s^m ds = m! phi_{m+1}(X) the
+ * weights are combinations of phi_k(hA) Bt, taken from the exponential of one block matrix (Al-Mohy & Higham,
+ * SIAM J. Sci. Comput. 33 (2011), Theorem 2.1):
+ *     exp([X, Bt, 0, ..; 0, 0, I, ..; ..; 0 ... 0]) = [e^X, phi_1(X) Bt, phi_2(X) Bt, ..., phi_p(X) Bt; 0 ...].
+ * The exponential: scaling and squaring with the [13/13] Pade approximant (Higham, SIAM J. Matrix Anal. Appl. 26
+ * (2005), Algorithm 2.3), the products by BLAS, the Pade solve by LAPACK. */
+#include <cblas.h>
+#include <lapacke.h>
+#include <math.h>
+#include <string.h>
+
+#include "coupling/coupling_impl.h"
+
+/* C = A B, m x m column-major */
+static void mm(int m, const double *A, const double *B, double *C) {
+  cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, m, m, m, 1.0, A, m, B, m, 0.0, C, m);
+}
+
+size_t ab_coupling_expm_work_size(int m) { return 6 * (size_t)m * (size_t)m; }
+
+int ab_coupling_expm(int m, double *A, double *E, double *work, int *ipiv) {
+  /* Higham (2005) Table 2.3: theta_13 and the [13/13] Pade coefficients b_0..b_13 */
+  static const double theta13 = 5.371920351148152;
+  static const double b[14] = {64764752532480000.0,
+                               32382376266240000.0,
+                               7771770303897600.0,
+                               1187353796428800.0,
+                               129060195264000.0,
+                               10559470521600.0,
+                               670442572800.0,
+                               33522128640.0,
+                               1323241920.0,
+                               40840800.0,
+                               960960.0,
+                               16380.0,
+                               182.0,
+                               1.0};
+  const size_t mm2 = (size_t)m * (size_t)m;
+  double *A2 = work, *A4 = A2 + mm2, *A6 = A4 + mm2, *U = A6 + mm2, *V = U + mm2, *T = V + mm2;
+  double norm = 0.0; /* 1-norm */
+  for (int j = 0; j < m; j++) {
+    double s = 0.0;
+    for (int i = 0; i < m; i++) s += fabs(A[i + (size_t)j * m]);
+    norm = fmax(norm, s);
+  }
+  if (!isfinite(norm)) return 1;
+  int sq = 0;
+  if (norm > theta13) sq = (int)ceil(log2(norm / theta13));
+  if (sq > 0) {
+    const double f = ldexp(1.0, -sq);
+    for (size_t k = 0; k < mm2; k++) A[k] *= f;
+  }
+  mm(m, A, A, A2);
+  mm(m, A2, A2, A4);
+  mm(m, A4, A2, A6);
+  /* U = A [A6 (b13 A6 + b11 A4 + b9 A2) + b7 A6 + b5 A4 + b3 A2 + b1 I],
+   * V = A6 (b12 A6 + b10 A4 + b8 A2) + b6 A6 + b4 A4 + b2 A2 + b0 I */
+  for (size_t k = 0; k < mm2; k++) T[k] = b[13] * A6[k] + b[11] * A4[k] + b[9] * A2[k];
+  mm(m, A6, T, V);
+  for (size_t k = 0; k < mm2; k++) V[k] += b[7] * A6[k] + b[5] * A4[k] + b[3] * A2[k];
+  for (int i = 0; i < m; i++) V[i + (size_t)i * m] += b[1];
+  mm(m, A, V, U);
+  for (size_t k = 0; k < mm2; k++) T[k] = b[12] * A6[k] + b[10] * A4[k] + b[8] * A2[k];
+  mm(m, A6, T, V);
+  for (size_t k = 0; k < mm2; k++) V[k] += b[6] * A6[k] + b[4] * A4[k] + b[2] * A2[k];
+  for (int i = 0; i < m; i++) V[i + (size_t)i * m] += b[0];
+  /* (V - U) E = V + U */
+  for (size_t k = 0; k < mm2; k++) {
+    const double u = U[k], v = V[k];
+    T[k] = v - u;
+    E[k] = v + u;
+  }
+  if (LAPACKE_dgesv_work(LAPACK_COL_MAJOR, m, m, T, m, ipiv, E, m) != 0) return 1;
+  for (int s = 0; s < sq; s++) {
+    mm(m, E, E, T);
+    memcpy(E, T, mm2 * sizeof *E);
+  }
+  for (size_t k = 0; k < mm2; k++)
+    if (!isfinite(E[k])) return 1;
+  return 0;
+}
+
+/* exp of the block matrix [X, Bt, 0..; 0, 0, I..; ..] of size m + p nb (Bt = [0; I_nb], m = 2 nb):
+ * e^X into eX (m x m) and phi_k(X) Bt into phi[k - 1] (m x nb), k = 1..p. work: the rotor's etd workspace. */
+static int phi_blocks(ab_coupling_rotor *r, int m, const double *X, int nb, int p, double *eX, double **phi) {
+  const int mz = m + p * nb;
+  const size_t mz2 = (size_t)mz * (size_t)mz;
+  double *Z = r->etd_work, *EZ = Z + mz2, *w = EZ + mz2;
+  memset(Z, 0, mz2 * sizeof *Z);
+  for (int j = 0; j < m; j++)
+    for (int i = 0; i < m; i++) Z[i + (size_t)j * mz] = X[i + (size_t)j * m];
+  for (int j = 0; j < nb; j++) Z[(m - nb + j) + (size_t)(m + j) * mz] = 1.0; /* Bt = [0; I] */
+  for (int k = 1; k < p; k++)
+    for (int j = 0; j < nb; j++) Z[(m + (k - 1) * nb + j) + (size_t)(m + k * nb + j) * mz] = 1.0;
+  if (ab_coupling_expm(mz, Z, EZ, w, r->etd_ipiv)) return 1;
+  for (int j = 0; j < m; j++)
+    for (int i = 0; i < m; i++) eX[i + (size_t)j * m] = EZ[i + (size_t)j * mz];
+  for (int k = 0; k < p; k++)
+    for (int j = 0; j < nb; j++)
+      for (int i = 0; i < m; i++) phi[k][i + (size_t)j * m] = EZ[i + (size_t)(m + k * nb + j) * mz];
+  return 0;
+}
+
+/* Coefficients of theta^m (m = 0..3) in the Lagrange basis polynomial of the node theta = -j (j = 0..3) of the
+ * cubic through g_n, g_{n-1}, g_{n-2}, g_{n-3} (theta = (t - t_n) / h). */
+static const double lagrange[4][4] = {{1.0, 11.0 / 6.0, 1.0, 1.0 / 6.0},
+                                      {0.0, -3.0, -2.5, -0.5},
+                                      {0.0, 1.5, 2.0, 0.5},
+                                      {0.0, -1.0 / 3.0, -0.5, -1.0 / 6.0}};
+
+size_t ab_coupling_etd_work_size(int n) {
+  const size_t mz = 6 * (size_t)n;
+  return 2 * mz * mz + ab_coupling_expm_work_size((int)mz);
+}
+
+int ab_coupling_etd_build(ab_coupling_rotor *r) {
+  const int n = r->n, m = 2 * n;
+  const size_t mm2 = (size_t)m * (size_t)m, mn = (size_t)m * (size_t)n;
+  const double h = r->dt;
+  double *X = r->etd_X, *phi[4] = {r->etd_phi, r->etd_phi + mn, r->etd_phi + 2 * mn, r->etd_phi + 3 * mn};
+  /* X = h A */
+  memset(X, 0, mm2 * sizeof *X);
+  for (int i = 0; i < n; i++) X[i + (size_t)(n + i) * m] = h;
+  for (int j = 0; j < n; j++)
+    for (int i = 0; i < n; i++) {
+      X[(n + i) + (size_t)j * m] = h * (r->A21[i + (size_t)j * n] + r->Jaq[i + (size_t)j * n]);
+      X[(n + i) + (size_t)(n + j) * m] = h * (r->A22[i + (size_t)j * n] + r->Jaqd[i + (size_t)j * n]);
+    }
+  if (phi_blocks(r, m, X, n, 4, r->etd_E, phi)) return 1;
+  /* ETD-AB4: W_j = h sum_m lagrange[j][m] m! phi_{m+1} Bt; inflow (A = 0, phi_k = 1/k!): beta_j = sum lagrange / (m+1)
+   */
+  static const double fact[4] = {1.0, 1.0, 2.0, 6.0};
+  for (int j = 0; j < 4; j++) {
+    double *W = r->etd_W + (size_t)j * mn, bj = 0.0;
+    for (size_t k = 0; k < mn; k++) {
+      double s = 0.0;
+      for (int p = 0; p < 4; p++) s += lagrange[j][p] * fact[p] * phi[p][k];
+      W[k] = h * s;
+    }
+    for (int p = 0; p < 4; p++) bj += lagrange[j][p] / (p + 1.0);
+    r->etd_beta[j] = h * bj;
+  }
+  /* ETDRK4 (Cox & Matthews 2002, eq 26): f1 = phi1 - 3 phi2 + 4 phi3, f2 = phi2 - 2 phi3, f3 = -phi2 + 4 phi3 */
+  for (size_t k = 0; k < mn; k++) {
+    r->etd_F1[k] = h * (phi[0][k] - 3.0 * phi[1][k] + 4.0 * phi[2][k]);
+    r->etd_F2[k] = h * (phi[1][k] - 2.0 * phi[2][k]);
+    r->etd_F3[k] = h * (-phi[1][k] + 4.0 * phi[2][k]);
+  }
+  /* half step: e^{hA/2} and (h/2) phi1(hA/2) Bt */
+  for (size_t k = 0; k < mm2; k++) X[k] *= 0.5;
+  double *p2[1] = {r->etd_P2};
+  if (phi_blocks(r, m, X, n, 1, r->etd_E2, p2)) return 1;
+  for (size_t k = 0; k < mn; k++) r->etd_P2[k] *= 0.5 * h;
+  return 0;
+}

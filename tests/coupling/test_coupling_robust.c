@@ -1,0 +1,319 @@
+/* The aeroelastic loop on rotors that break explicit integration and plain fixed-point iteration: the exponential
+ * integrator (any kept mode at the model's step), Newton shooting for the periodic state, trim on top of it.
+ * Model A (tests/coupling/data/model_a.yaml): a rigid, centrally hinged blade on a lag spring, linear lift, no drag,
+ * uniform inflow; its kept elastic modes at ~545 and ~1760 /rev stop RK4 and ABM4 at dpsi = 2 deg.
+ * SPDX-License-Identifier: GPL-2.0-or-later */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "ab_test.h"
+#include "coupling/ab_coupling.h"
+#include "coupling/coupling_impl.h"
+
+#define DATA_DIR AB_EXAMPLES_DIR "/../tests/coupling/data"
+
+static void print_errors(ab_ctx *ctx) {
+  char buf[1024];
+  for (int i = 0; i < ab_ctx_error_count(ctx); i++) {
+    ab_err_format(ab_ctx_error_get(ctx, i), buf, sizeof buf);
+    printf("  %s\n", buf);
+  }
+}
+
+static void print_res(const char *what, const ab_coupling_rev *rv) {
+  printf("%s: Newton residuals", what);
+  for (int k = 0; k < rv->n_res; k++) printf(" %.3e", rv->res[k]);
+  printf(" (%d iterations, %d monodromy evaluations, %d revolutions in all)\n", rv->newton, rv->jacobians, rv->revs);
+}
+
+/* Newton shooting on the GHM (examples/ghm.yaml): hover at the model's collective and mu = 0.3 at its wind-tunnel
+ * trim (CT 0.0065); Newton's local convergence shown by the residual sequence */
+static void test_shooting_ghm(ab_ctx *ctx, const ab_input_model *model, const ab_modal_reduced *red) {
+  const double mus[2] = {0.0, 0.3};
+  const ab_coupling_controls ctl[2] = {{8.0 * AB_DEG, 0.0, 0.0}, {8.5827 * AB_DEG, 2.0469 * AB_DEG, -4.6923 * AB_DEG}};
+  for (int k = 0; k < 2; k++) {
+    ab_coupling_rotor *rot = NULL;
+    ab_coupling_rev rv;
+    ab_coupling_periodic_opts po;
+    ab_coupling_periodic_opts_default(&po);
+    po.tol = 1e-10;
+    memset(&rv, 0, sizeof rv);
+    ab_status st = ab_coupling_rotor_create(ctx, model, red, NULL, &rot);
+    if (st == AB_OK) {
+      ab_coupling_rotor_set_flight(rot, mus[k], 0.0);
+      ab_coupling_rotor_set_controls(rot, &ctl[k]);
+      st = ab_coupling_rotor_init(ctx, rot, 0.0, 1);
+    }
+    if (st == AB_OK) st = ab_coupling_rotor_periodic(ctx, rot, &po, &rv);
+    char what[64];
+    snprintf(what, sizeof what, "GHM mu %.1f periodic", mus[k]);
+    AB_TEST_CHECK(st == AB_OK, "%s by Newton shooting (%s)", what, ab_status_name(st));
+    if (st != AB_OK) print_errors(ctx);
+    print_res(what, &rv);
+    AB_TEST_CHECK(rv.newton >= 1 && rv.newton <= 10, "%s: %d Newton iterations (at most 10)", what, rv.newton);
+    /* the last two steps (above round-off, 1e-13): order >= 1.5, res_{k+1} <= res_k^1.5 (the global phase at mu 0.3
+     * crosses the non-smooth stall and reverse-flow loads and is slower) */
+    for (int i = rv.n_res - 3; i + 1 < rv.n_res; i++)
+      if (i >= 0 && rv.res[i + 1] > 1e-13)
+        AB_TEST_CHECK(rv.res[i + 1] <= pow(rv.res[i], 1.5), "%s: superlinear step %d: %.3e <= %.3e^1.5", what, i,
+                      rv.res[i + 1], rv.res[i]);
+    /* the averaging revolution after Newton returns to the periodic state */
+    AB_TEST_CHECK(rv.change <= 1e-8, "%s: change over the averaging revolution %.3e", what, rv.change);
+    ab_coupling_rotor_destroy(&rot);
+  }
+}
+
+/* Periodic hover state of the GHM with integrator integ at dpsi (deg) */
+static ab_status ghm_periodic(ab_ctx *ctx, const ab_input_model *model, const ab_modal_reduced *red,
+                              ab_coupling_integrator integ, double dpsi, double mu, ab_coupling_rev *rv) {
+  ab_coupling_rotor *rot = NULL;
+  ab_coupling_opts o;
+  ab_coupling_periodic_opts po;
+  ab_coupling_opts_default(&o);
+  o.integrator = integ;
+  o.dpsi = dpsi * AB_DEG;
+  ab_coupling_periodic_opts_default(&po);
+  po.tol = 1e-10;
+  const ab_coupling_controls c = {8.0 * AB_DEG, mu > 0.0 ? 2.0 * AB_DEG : 0.0, mu > 0.0 ? -3.0 * AB_DEG : 0.0};
+  ab_status st = ab_coupling_rotor_create(ctx, model, red, &o, &rot);
+  if (st == AB_OK) {
+    ab_coupling_rotor_set_flight(rot, mu, 0.0);
+    ab_coupling_rotor_set_controls(rot, &c);
+    st = ab_coupling_rotor_init(ctx, rot, 0.0, 1);
+  }
+  if (st == AB_OK) st = ab_coupling_rotor_periodic(ctx, rot, &po, rv);
+  if (st != AB_OK) print_errors(ctx);
+  ab_coupling_rotor_destroy(&rot);
+  return st;
+}
+
+/* GHM periodic results of the exponential integrator against RK4 at dpsi = 0.25 deg (a converged reference: RK4's
+ * error there is ~(1/8)^4 of its 2-deg error, < 1e-8 relative) */
+static void test_etd_vs_rk4(ab_ctx *ctx, const ab_input_model *model, const ab_modal_reduced *red) {
+  const double mus[2] = {0.0, 0.2};
+  for (int k = 0; k < 2; k++) {
+    ab_coupling_rev ref, e025, e2;
+    ab_status st = ghm_periodic(ctx, model, red, AB_COUPLING_RK4, 0.25, mus[k], &ref);
+    if (st == AB_OK) st = ghm_periodic(ctx, model, red, AB_COUPLING_ETD, 0.25, mus[k], &e025);
+    if (st == AB_OK) st = ghm_periodic(ctx, model, red, AB_COUPLING_ETD, 2.0, mus[k], &e2);
+    AB_TEST_CHECK(st == AB_OK, "GHM mu %.1f periodic states (%s)", mus[k], ab_status_name(st));
+    if (st != AB_OK) continue;
+    const double b = fabs(ref.beta0);
+    printf(
+        "GHM mu %.1f: RK4 0.25 deg CT %.10f beta0 %.8f beta1c %.8f beta1s %.8f deg\n"
+        "             ETD 0.25 deg CT %.10f beta0 %.8f beta1c %.8f beta1s %.8f deg\n"
+        "             ETD 2 deg    CT %.10f beta0 %.8f beta1c %.8f beta1s %.8f deg (CT rel. error %.2e)\n",
+        mus[k], ref.ct, ref.beta0 / AB_DEG, ref.beta1c / AB_DEG, ref.beta1s / AB_DEG, e025.ct, e025.beta0 / AB_DEG,
+        e025.beta1c / AB_DEG, e025.beta1s / AB_DEG, e2.ct, e2.beta0 / AB_DEG, e2.beta1c / AB_DEG, e2.beta1s / AB_DEG,
+        fabs(e2.ct - ref.ct) / ref.ct);
+    /* issue acceptance: steady results equal to 1e-6 (relative; flapping harmonics relative to beta_0) */
+    AB_TEST_CHECK(fabs((e025.ct) - (ref.ct)) <= (1e-6) * fabs(ref.ct),
+                  "GHM mu %.1f: ETD = RK4 at 0.25 deg, CT: %.10g vs %.10g", mus[k], (double)(e025.ct),
+                  (double)(ref.ct));
+    AB_TEST_CHECK(fabs((e025.beta0) - (ref.beta0)) <= (1e-6) * fabs(ref.beta0),
+                  "GHM mu %.1f: ETD = RK4 at 0.25 deg, beta_0: %.10g vs %.10g", mus[k], (double)(e025.beta0),
+                  (double)(ref.beta0));
+    AB_TEST_CHECK(fabs((e025.beta1c) - (ref.beta1c)) <= (1e-6 * b),
+                  "GHM mu %.1f: ETD = RK4 at 0.25 deg, beta_1c: %.10g vs %.10g", mus[k], (double)(e025.beta1c),
+                  (double)(ref.beta1c));
+    AB_TEST_CHECK(fabs((e025.beta1s) - (ref.beta1s)) <= (1e-6 * b),
+                  "GHM mu %.1f: ETD = RK4 at 0.25 deg, beta_1s: %.10g vs %.10g", mus[k], (double)(e025.beta1s),
+                  (double)(ref.beta1s));
+  }
+}
+
+static ab_status model_a(ab_ctx *ctx, const char *file, int n_modes, ab_input_model **m, ab_coupling_blade **bl) {
+  ab_status st = ab_input_model_read(ctx, file, m);
+  if (st == AB_OK) st = ab_coupling_blade_build(ctx, *m, NULL, n_modes, 0.0, 0.0, bl);
+  if (st != AB_OK) print_errors(ctx);
+  return st;
+}
+
+/* Model A hover trim to CT 0.005 with 2 (undamped, 2 % damped), 4 and 6 kept modes: blade-element momentum theory of
+ * the rigid, centrally hinged blade (linear lift, uniform inflow, no tip loss; Johnson, Helicopter Theory, 1980,
+ * sec. 2.4 and 5.4): theta_0 = 6 CT / (sigma a) + (3/2) sqrt(CT / 2), beta_0 = gamma (theta_0 / 8 - lambda / 6) with
+ * nu = 1. The 40-station midpoint quadrature of the blade element and the discrete azimuth leave ~0.2 % on
+ * theta_0: 1 % and 2 % (issue acceptance) */
+static void test_model_a_trim(ab_ctx *ctx) {
+  static const char *files[4] = {DATA_DIR "/model_a.yaml", DATA_DIR "/model_a_damped.yaml", DATA_DIR "/model_a.yaml",
+                                 DATA_DIR "/model_a.yaml"};
+  static const int nm[4] = {2, 2, 4, 6};
+  double theta2 = 0.0;
+  const double ct = 0.005, R = 5.0, c = 0.3, a = 5.73, rho = 1.225, m = 8.0, Nb = 4.0;
+  const double sigma = Nb * c / (AB_PI * R), lam = sqrt(ct / 2.0), Ib = m * R * R * R / 3.0;
+  const double gamma = rho * a * c * R * R * R * R / Ib;
+  const double theta_cf = 6.0 * ct / (sigma * a) + 1.5 * lam, beta_cf = gamma * (theta_cf / 8.0 - lam / 6.0);
+  for (int k = 0; k < 4; k++) {
+    ab_input_model *mod = NULL;
+    ab_coupling_blade *bl = NULL;
+    ab_coupling_rotor *rot = NULL;
+    ab_coupling_trim_opts to;
+    ab_coupling_trim_result tr;
+    ab_status st = model_a(ctx, files[k], nm[k], &mod, &bl);
+    if (st == AB_OK) st = ab_coupling_rotor_create(ctx, mod, bl->red, NULL, &rot);
+    if (st == AB_OK) st = ab_coupling_rotor_init(ctx, rot, 0.0, 1);
+    ab_coupling_trim_opts_default(&to);
+    to.ct = ct;
+    if (st == AB_OK) st = ab_coupling_trim(ctx, rot, &to, &tr);
+    AB_TEST_CHECK(st == AB_OK, "model A, %d modes%s: hover trim (%s)", nm[k], k == 1 ? ", 2 %% damping" : "",
+                  ab_status_name(st));
+    if (st == AB_OK) {
+      const double th = tr.controls.collective, b0 = tr.rev.beta0;
+      printf(
+          "model A, %d modes%s: theta_0 %.5f deg (closed form %.5f, %+.3f %%), beta_0 %.5f deg (closed form %.5f, "
+          "%+.3f %%), %d iterations, %s\n",
+          nm[k], k == 1 ? " (2 % damping)" : "", th / AB_DEG, theta_cf / AB_DEG, 100.0 * (th / theta_cf - 1.0),
+          b0 / AB_DEG, beta_cf / AB_DEG, 100.0 * (b0 / beta_cf - 1.0), tr.iterations,
+          ab_coupling_integrator_name(ab_coupling_rotor_integrator(rot)));
+      AB_TEST_CHECK(fabs((th) - (theta_cf)) <= (0.01) * fabs(theta_cf),
+                    "model A, %d modes: collective vs blade-element momentum theory: %.10g vs %.10g", nm[k],
+                    (double)(th), (double)(theta_cf));
+      AB_TEST_CHECK(fabs((b0) - (beta_cf)) <= (0.02) * fabs(beta_cf),
+                    "model A, %d modes: coning vs gamma (theta_0/8 - lambda/6): %.10g vs %.10g", nm[k], (double)(b0),
+                    (double)(beta_cf));
+      if (k == 0) theta2 = th;
+      if (k >= 2)
+        AB_TEST_CHECK(fabs((th) - (theta2)) <= (0.002) * fabs(theta2),
+                      "model A: %d-mode collective = 2-mode collective within 0.2 %%: %.10g vs %.10g", nm[k],
+                      (double)(th), (double)(theta2));
+    } else {
+      print_errors(ctx);
+    }
+    ab_coupling_rotor_destroy(&rot);
+    ab_coupling_blade_destroy(&bl);
+    ab_input_model_destroy(&mod);
+  }
+}
+
+/* Model A, 6 modes, collective 8 deg from rest, 20 revolutions at dpsi 2 and 0.5 deg: no divergence, the same mean
+ * CT over the last revolution (1e-3, issue acceptance). RK4 at 2 deg is refused before running, naming the mode
+ * and its largest stable step (RK4 on the imaginary axis: |omega h| <= 2 sqrt(2)). */
+static void test_model_a_sim(ab_ctx *ctx) {
+  ab_input_model *mod = NULL;
+  ab_coupling_blade *bl = NULL;
+  double ct[2] = {0.0, 0.0};
+  ab_status st = model_a(ctx, DATA_DIR "/model_a.yaml", 6, &mod, &bl);
+  AB_TEST_CHECK(st == AB_OK, "model A, 6 modes");
+  if (st != AB_OK) return;
+  const double dps[2] = {2.0, 0.5};
+  for (int k = 0; k < 2 && st == AB_OK; k++) {
+    ab_coupling_rotor *rot = NULL;
+    ab_coupling_opts o;
+    ab_coupling_sim_summary sum;
+    ab_coupling_opts_default(&o);
+    o.dpsi = dps[k] * AB_DEG;
+    st = ab_coupling_rotor_create(ctx, mod, bl->red, &o, &rot);
+    const ab_coupling_controls c = {8.0 * AB_DEG, 0.0, 0.0};
+    if (st == AB_OK) {
+      ab_coupling_rotor_set_controls(rot, &c);
+      st = ab_coupling_rotor_init(ctx, rot, 0.0, 1);
+    }
+    if (st == AB_OK) st = ab_coupling_simulate(ctx, rot, 20, NULL, &sum);
+    AB_TEST_CHECK(st == AB_OK && !sum.diverged, "model A, 6 modes, simulate at dpsi %g deg (%s)", dps[k],
+                  ab_status_name(st));
+    if (st == AB_OK)
+      ct[k] = sum.last.ct;
+    else
+      print_errors(ctx);
+    ab_coupling_rotor_destroy(&rot);
+  }
+  printf("model A, 6 modes, collective 8 deg: mean CT %.8f at dpsi 2 deg, %.8f at 0.5 deg\n", ct[0], ct[1]);
+  AB_TEST_CHECK(fabs((ct[0]) - (ct[1])) <= (1e-3) * fabs(ct[1]),
+                "model A, 6 modes: mean CT at dpsi 2 and 0.5 deg: %.10g vs %.10g", (double)(ct[0]), (double)(ct[1]));
+  /* RK4 refused */
+  ab_ctx_clear(ctx);
+  ab_coupling_rotor *rot = NULL;
+  ab_coupling_opts o;
+  ab_coupling_opts_default(&o);
+  o.integrator = AB_COUPLING_RK4;
+  st = ab_coupling_rotor_create(ctx, mod, bl->red, &o, &rot);
+  char buf[1024] = "";
+  if (ab_ctx_error_count(ctx) > 0) ab_err_format(ab_ctx_error_get(ctx, 0), buf, sizeof buf);
+  printf("RK4 with 6 modes at 2 deg: %s\n", buf);
+  AB_TEST_CHECK(st == AB_E_USAGE && !rot, "RK4 with modes at 1760/rev refused before running (%s)", ab_status_name(st));
+  const char *p = strstr(buf, "largest stable step is dpsi = ");
+  double dmax = p ? atof(p + strlen("largest stable step is dpsi = ")) : 0.0;
+  const double nu_max = bl->red->freq[5] / bl->red->omega_ref;
+  AB_TEST_CHECK(strstr(buf, "kept mode 6") != NULL, "the message names the highest mode");
+  /* the undamped 1766/rev mode: RK4's imaginary-axis limit 2 sqrt(2) (the 0.1 %/rev growth allowance adds ~0.1 %) */
+  AB_TEST_CHECK(fabs((dmax) - (2.0 * sqrt(2.0) / nu_max / AB_DEG)) <= (3e-3) * fabs(2.0 * sqrt(2.0) / nu_max / AB_DEG),
+                "largest stable RK4 dpsi vs 2 sqrt(2) / nu: %.10g vs %.10g", (double)(dmax),
+                (double)(2.0 * sqrt(2.0) / nu_max / AB_DEG));
+  ab_coupling_rotor_destroy(&rot);
+  ab_coupling_blade_destroy(&bl);
+  ab_input_model_destroy(&mod);
+  ab_ctx_clear(ctx);
+}
+
+/* GHM wind-tunnel trim to CT 0.0065 up to mu = 0.35 (issue acceptance) */
+static void test_ghm_trim(ab_ctx *ctx, const ab_input_model *model, const ab_modal_reduced *red) {
+  const double mus[4] = {0.1, 0.2, 0.3, 0.35};
+  for (int k = 0; k < 4; k++) {
+    ab_coupling_rotor *rot = NULL;
+    ab_coupling_trim_opts to;
+    ab_coupling_trim_result tr;
+    ab_status st = ab_coupling_rotor_create(ctx, model, red, NULL, &rot);
+    if (st == AB_OK) {
+      ab_coupling_rotor_set_flight(rot, mus[k], 0.0);
+      st = ab_coupling_rotor_init(ctx, rot, 0.0, 1);
+    }
+    ab_coupling_trim_opts_default(&to);
+    to.ct = 0.0065;
+    if (st == AB_OK) st = ab_coupling_trim(ctx, rot, &to, &tr);
+    AB_TEST_CHECK(st == AB_OK && tr.converged, "GHM wind-tunnel trim at mu %.2f (%s)", mus[k], ab_status_name(st));
+    if (st == AB_OK)
+      printf(
+          "GHM trim mu %.2f: theta_0 %.4f theta_1c %.4f theta_1s %.4f deg, %d iterations, residuals %.2e %.2e %.2e\n",
+          mus[k], tr.controls.collective / AB_DEG, tr.controls.cyclic_c / AB_DEG, tr.controls.cyclic_s / AB_DEG,
+          tr.iterations, tr.residual[0], tr.residual[1], tr.residual[2]);
+    else
+      print_errors(ctx);
+    ab_coupling_rotor_destroy(&rot);
+  }
+}
+
+/* Model A, 2 undamped modes (no drag: the lag mode has no damping at all): Newton shooting from rest. */
+static void test_model_a_periodic(ab_ctx *ctx) {
+  ab_input_model *mod = NULL;
+  ab_coupling_blade *bl = NULL;
+  ab_coupling_rotor *rot = NULL;
+  ab_coupling_rev rv;
+  ab_coupling_periodic_opts po;
+  memset(&rv, 0, sizeof rv);
+  ab_status st = model_a(ctx, DATA_DIR "/model_a.yaml", 2, &mod, &bl);
+  if (st == AB_OK) st = ab_coupling_rotor_create(ctx, mod, bl->red, NULL, &rot);
+  if (st == AB_OK) st = ab_coupling_rotor_init(ctx, rot, 0.0, 1);
+  ab_coupling_periodic_opts_default(&po);
+  if (st == AB_OK) st = ab_coupling_rotor_periodic(ctx, rot, &po, &rv);
+  AB_TEST_CHECK(st == AB_OK, "model A, undamped lag: periodic state (%s)", ab_status_name(st));
+  if (st != AB_OK) print_errors(ctx);
+  print_res("model A undamped periodic", &rv);
+  AB_TEST_CHECK(rv.newton >= 1 && rv.newton <= 10, "model A: %d Newton iterations", rv.newton);
+  ab_coupling_rotor_destroy(&rot);
+  ab_coupling_blade_destroy(&bl);
+  ab_input_model_destroy(&mod);
+}
+
+int main(void) {
+  ab_ctx *ctx = NULL;
+  ab_input_model *model = NULL;
+  ab_coupling_blade *bl = NULL;
+  ab_ctx_create(&ctx);
+  ab_status st = ab_input_model_read(ctx, AB_EXAMPLES_DIR "/ghm.yaml", &model);
+  if (st == AB_OK) st = ab_coupling_blade_build(ctx, model, NULL, 0, 0.0, 0.0, &bl);
+  AB_TEST_CHECK(st == AB_OK, "GHM reduced blade (%s)", ab_status_name(st));
+  if (st == AB_OK) {
+    test_shooting_ghm(ctx, model, bl->red);
+    test_etd_vs_rk4(ctx, model, bl->red);
+    test_ghm_trim(ctx, model, bl->red);
+  }
+  test_model_a_trim(ctx);
+  test_model_a_sim(ctx);
+  test_model_a_periodic(ctx);
+  ab_coupling_blade_destroy(&bl);
+  ab_input_model_destroy(&model);
+  ab_ctx_destroy(&ctx);
+  return ab_test_summary();
+}
