@@ -1,9 +1,8 @@
 /* aeroblade trim: hover or wind-tunnel trim of the modal-reduced aeroelastic rotor (coupling/).
  * SPDX-License-Identifier: GPL-2.0-or-later */
+#include <cjson/cJSON.h>
 #include <math.h>
 #include <stdio.h>
-
-#include <cjson/cJSON.h>
 
 #include "cli/cli.h"
 #include "coupling/ab_coupling.h"
@@ -39,7 +38,8 @@ int ab_cli_trim(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
   }
   AB_TRY(ab_input_model_read(ctx, path, &model));
   if (!rct && model->operating.has_trim) ct = model->operating.trim_ct;
-  AB_CHECK(ct > 0.0, AB_E_USAGE, "trim: --ct X is required (thrust coefficient > 0; or operating.trim.ct in the model)");
+  AB_CHECK(ct > 0.0, AB_E_USAGE,
+           "trim: --ct X is required (thrust coefficient > 0; or operating.trim.ct in the model)");
   AB_TRY(ab_coupling_blade_build(ctx, model, NULL, modes, 0.0, 0.0, &bl));
   AB_TRY(ab_coupling_rotor_create(ctx, model, bl->red, &o, &rot));
   {
@@ -75,6 +75,17 @@ int ab_cli_trim(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
     cJSON_AddNumberToObject(j, "beta_1s", tr.rev.beta1s / AB_DEG);
     cJSON_AddNumberToObject(inf, "lambda_0", tr.rev.lambda_mean);
     cJSON_AddItemToObject(j, "inflow", inf);
+    {
+      /* the periodic solve of the last trim evaluation: Newton shooting residuals (weighted state change) */
+      cJSON *per = cJSON_CreateObject(), *pr = cJSON_CreateArray();
+      cJSON_AddStringToObject(per, "integrator", ab_coupling_integrator_name(ab_coupling_rotor_integrator(rot)));
+      cJSON_AddNumberToObject(per, "newton_iterations", tr.rev.newton);
+      for (int i = 0; i < tr.rev.n_res; i++) cJSON_AddItemToArray(pr, cJSON_CreateNumber(tr.rev.res[i]));
+      cJSON_AddItemToObject(per, "newton_residuals", pr);
+      cJSON_AddNumberToObject(per, "revolutions", tr.rev.revs);
+      cJSON_AddNumberToObject(per, "change", tr.rev.change);
+      cJSON_AddItemToObject(j, "periodic", per);
+    }
     ab_cli_json_print(j);
   } else {
     printf("trim %s: %s after %d iterations (CT target %.6f)\n", path, tr.converged ? "converged" : "NOT converged",
@@ -84,6 +95,15 @@ int ab_cli_trim(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
     printf("CT %.6f  CQ %.6e  beta_0 %.4f  beta_1c %.5f  beta_1s %.5f deg  lambda %.5f\n", tr.rev.ct, tr.rev.cq,
            tr.rev.beta0 / AB_DEG, tr.rev.beta1c / AB_DEG, tr.rev.beta1s / AB_DEG, tr.rev.lambda_mean);
     printf("residuals: CT %.3e, beta_1c %.3e rad, beta_1s %.3e rad\n", tr.residual[0], tr.residual[1], tr.residual[2]);
+    printf("periodic state (%s integrator) of the last evaluation: ",
+           ab_coupling_integrator_name(ab_coupling_rotor_integrator(rot)));
+    if (tr.rev.n_res > 0) {
+      printf("Newton shooting, %d iterations, residuals", tr.rev.newton);
+      for (int i = 0; i < tr.rev.n_res; i++) printf(" %.2e", tr.rev.res[i]);
+    } else {
+      printf("fixed-point iteration");
+    }
+    printf(" (%d revolutions)\n", tr.rev.revs);
   }
 cleanup:
   ab_coupling_rotor_destroy(&rot);

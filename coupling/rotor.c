@@ -873,19 +873,40 @@ static void tip_of(const ab_coupling_rotor *r, const double *y, int b, double *w
   *v = tv;
 }
 
-/* Divergence check of a new state: non-finite values or a tip deflection past the bound. */
+/* The kept mode with the largest tip deflection on blade b of state y (0-based), and that deflection (m). */
+static int growing_mode(const ab_coupling_rotor *r, const double *y, int b, double *amp) {
+  const double *q = y + (size_t)b * 2 * (size_t)r->n;
+  int best = 0;
+  *amp = -1.0;
+  for (int i = 0; i < r->n; i++) {
+    const double t =
+        fabs(q[i]) * fmax(fmax(fabs(r->red->tip_w[i]), fabs(r->red->tip_v[i])), r->R * fabs(r->red->tip_phi[i]));
+    if (t > *amp || !isfinite(t)) {
+      *amp = t;
+      best = i;
+      if (!isfinite(t)) break;
+    }
+  }
+  return best;
+}
+
+/* Divergence check of a new state: non-finite values or a tip deflection past the bound, naming the mode that grew. */
 static ab_status check_state(ab_ctx *ctx, const ab_coupling_rotor *r, const double *yt) {
   ab_status st = AB_OK;
   const double bound = r->opts.diverge_tip * r->R, h = r->dt, dp = r->dpsi;
   for (int b = 0; b < r->nb; b++) {
-    double w, v;
+    double w, v, amp;
     tip_of(r, yt, b, &w, &v);
     int bad = !isfinite(w) || !isfinite(v) || fabs(w) > bound || fabs(v) > bound;
     for (int i = 0; !bad && i < 2 * r->n; i++) bad = !isfinite(yt[(size_t)b * 2 * (size_t)r->n + (size_t)i]);
-    AB_CHECK(!bad, AB_E_DIVERGED,
+    if (!bad) continue;
+    const int m = growing_mode(r, yt, b, &amp);
+    AB_CHECK(0, AB_E_DIVERGED,
              "aeroelastic response diverged at t = %.6g s (revolution %.3f) on blade %d: tip flap %.4g m, lag %.4g m "
-             "past the bound %.4g m (%.3g R)",
-             r->time + h, (r->psi + dp) / (2.0 * AB_PI), b, w, v, bound, r->opts.diverge_tip);
+             "past the bound %.4g m (%.3g R); the growing mode is kept mode %d (%.4g per rev at the reference speed, "
+             "tip deflection %.4g m) under the %s integrator",
+             r->time + h, (r->psi + dp) / (2.0 * AB_PI), b, w, v, bound, r->opts.diverge_tip, m + 1,
+             r->red->freq[m] / r->red->omega_ref, amp, ab_coupling_integrator_name(r->integ));
   }
   for (int i = 2 * r->n * r->nb; i < r->ny; i++)
     AB_CHECK(isfinite(yt[i]), AB_E_DIVERGED, "inflow state diverged at t = %.6g s", r->time + h);
