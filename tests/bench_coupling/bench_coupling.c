@@ -1,5 +1,7 @@
 /* Benchmark: `simulate examples/ghm.yaml --revs 50` (4 blades, 8 modes, 20 stations, dpsi = 2 deg) with
- * Peters-HaQuang (target real-time factor >= 50 on one core) and Peters-He at 4 harmonics (target >= 25).
+ * Peters-HaQuang (target real-time factor >= 100 on one core with the default exponential integrator) and Peters-He
+ * at 4 harmonics (target >= 50), for each integrator; then GHM trim to CT 0.0065 in hover and at mu = 0.3 (targets
+ * 0.1 s and 0.3 s).
  * Prints wall-clock and CPU-time real-time factors (the machine is shared: CPU time is the one-core figure).
  * SPDX-License-Identifier: GPL-2.0-or-later */
 #define _POSIX_C_SOURCE 200809L
@@ -35,12 +37,38 @@ static int run(ab_ctx *ctx, ab_input_model *model, const char *label, double tar
       fprintf(stderr, "%s\n", b);
     }
   } else {
-    printf("%-4s %-15s 50 revs, %d steps, %d inflow states: simulated %.3f s, wall %.3f s (RTF %.1f), CPU %.3f s (RTF %.1f), "
-           "%.2f us/step; target RTF >= %.0f: %s; last rev CT %.7f tip flap %.6f m\n",
-           integ == AB_COUPLING_RK4 ? "RK4" : "ABM4", label, sum.steps, ab_coupling_rotor_n_state(rot) - 2 * 8 * 4, sum.sim_seconds, sum.wall_seconds,
-           sum.realtime_factor, cpu, sum.sim_seconds / cpu, 1e6 * cpu / sum.steps, target,
-           sum.sim_seconds / cpu >= target ? "met" : "NOT met", sum.last.ct, sum.last.tip_w_mean);
+    printf(
+        "%-4s %-15s 50 revs, %d steps, %d inflow states: simulated %.3f s, wall %.3f s (RTF %.1f), CPU %.3f s (RTF "
+        "%.1f), "
+        "%.2f us/step; target RTF >= %.0f: %s; last rev CT %.7f tip flap %.6f m\n",
+        ab_coupling_integrator_name(integ), label, sum.steps, ab_coupling_rotor_n_state(rot) - 2 * 8 * 4,
+        sum.sim_seconds, sum.wall_seconds, sum.realtime_factor, cpu, sum.sim_seconds / cpu, 1e6 * cpu / sum.steps,
+        target, sum.sim_seconds / cpu >= target ? "met" : "NOT met", sum.last.ct, sum.last.tip_w_mean);
   }
+  ab_coupling_rotor_destroy(&rot);
+  ab_coupling_blade_destroy(&bl);
+  return st == AB_OK ? 0 : 1;
+}
+
+static int trim(ab_ctx *ctx, ab_input_model *model, double mu, double target) {
+  ab_coupling_blade *bl = NULL;
+  ab_coupling_rotor *rot = NULL;
+  ab_coupling_trim_opts to;
+  ab_coupling_trim_result tr;
+  ab_status st = ab_coupling_blade_build(ctx, model, NULL, 8, 0.0, 0.0, &bl);
+  const double c0 = cpu_seconds();
+  if (st == AB_OK) st = ab_coupling_rotor_create(ctx, model, bl->red, NULL, &rot);
+  if (st == AB_OK) {
+    ab_coupling_rotor_set_flight(rot, mu, 0.0);
+    st = ab_coupling_rotor_init(ctx, rot, 0.0, 1);
+  }
+  ab_coupling_trim_opts_default(&to);
+  to.ct = 0.0065;
+  if (st == AB_OK) st = ab_coupling_trim(ctx, rot, &to, &tr);
+  const double cpu = cpu_seconds() - c0;
+  printf("trim GHM CT 0.0065 mu %.2f (create + trim): %s, %d iterations, CPU %.3f s; target <= %.2f s: %s\n", mu,
+         st == AB_OK ? "converged" : ab_status_name(st), st == AB_OK ? tr.iterations : 0, cpu, target,
+         cpu <= target ? "met" : "NOT met");
   ab_coupling_rotor_destroy(&rot);
   ab_coupling_blade_destroy(&bl);
   return st == AB_OK ? 0 : 1;
@@ -52,14 +80,18 @@ int main(void) {
   int bad = 0;
   ab_ctx_create(&ctx);
   if (ab_input_model_read(ctx, AB_EXAMPLES_DIR "/ghm.yaml", &model) != AB_OK) return 1;
-  for (int integ = 0; integ < 2; integ++) {
+  const ab_coupling_integrator integ[4] = {AB_COUPLING_ETD, AB_COUPLING_ETDRK4, AB_COUPLING_ABM4, AB_COUPLING_RK4};
+  for (int k = 0; k < 4; k++) {
     model->aero.inflow = AB_INPUT_INFLOW_PETERS_HAQUANG;
-    bad += run(ctx, model, "peters-haquang", 50.0, (ab_coupling_integrator)integ);
+    bad += run(ctx, model, "peters-haquang", 100.0, integ[k]);
     model->aero.inflow = AB_INPUT_INFLOW_PETERS_HE;
     model->aero.harmonics = 4;
     model->aero.polynomials = 4;
-    bad += run(ctx, model, "peters-he M=4", 25.0, (ab_coupling_integrator)integ);
+    bad += run(ctx, model, "peters-he M=4", 50.0, integ[k]);
   }
+  model->aero.inflow = AB_INPUT_INFLOW_PETERS_HAQUANG;
+  bad += trim(ctx, model, 0.0, 0.1);
+  bad += trim(ctx, model, 0.3, 0.3);
   ab_input_model_destroy(&model);
   ab_ctx_destroy(&ctx);
   return bad;
