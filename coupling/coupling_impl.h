@@ -37,7 +37,7 @@ struct ab_coupling_rotor {
   double *jac, *sh_lu, *sh_y0, *sh_f0, *sh_yp, *sh_fp, *sh_best;
   int *sh_ipiv;
   int jac_ok, jac_frac;
-  double jac_omega, jac_H;
+  double jac_omega, jac_H, jac_mu;
   int expl_mode;                  /* explicit integrator unstable for this kept mode (0-based), or -1 */
   double expl_per_rev, expl_dpsi; /* its frequency (per rev) and the largest stable dpsi (rad) */
   double *y, *y0, *k1, *k2, *k3, *k4, *yt, *yrev, *ytrim;

@@ -319,6 +319,7 @@ static ab_status newton(ab_ctx *ctx, ab_coupling_rotor *r, const ab_coupling_per
       r->jac_frac = frac;
       r->jac_omega = r->Omega;
       r->jac_H = r->H;
+      r->jac_mu = r->mu;
     }
     /* (J - I) dx = -f */
     for (size_t k = 0; k < (size_t)ny * ny; k++) r->sh_lu[k] = r->jac[k];
@@ -349,7 +350,7 @@ static ab_status newton(ab_ctx *ctx, ab_coupling_rotor *r, const ab_coupling_per
     }
     memcpy(y0, r->sh_best, (size_t)ny * sizeof *y0);
     memcpy(f, r->sh_yp, (size_t)ny * sizeof *f);
-    if (o->reuse_jacobian && res1 > 0.1 * res) r->jac_ok = 0; /* slow: refresh the monodromy */
+    if (o->reuse_jacobian && res1 > 0.5 * res) r->jac_ok = 0; /* slow: refresh the monodromy */
     res = res1;
     rev->newton = it + 1;
     rev->res[rev->n_res++] = res;

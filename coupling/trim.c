@@ -63,13 +63,17 @@ static double scaled_norm(int nx, const double *res, const ab_coupling_trim_opts
 
 /* Newton / Broyden on the controls x (nx of them) at the rotor's flight condition, from x; J (nx x nx, row-major)
  * is the Jacobian to start from when *have_jac, and is returned. Fills res, norm, the iterations, the averages. */
-static ab_status solve(ab_ctx *ctx, ab_coupling_rotor *r, const ab_coupling_trim_opts *o, int nx, double *x, double *J,
+static ab_status solve(ab_ctx *ctx, ab_coupling_rotor *r, const ab_coupling_trim_opts *o0, int nx, double *x, double *J,
                        int *have_jac, double *res, double *norm_out, int *iter_out, ab_coupling_rev *rev) {
   ab_status st = AB_OK;
+  /* after the first evaluation every periodic solve starts from a nearly periodic state: Newton at once */
+  ab_coupling_trim_opts warm = *o0;
+  const ab_coupling_trim_opts *o = &warm;
+  warm.periodic.init_revs = 0;
   double xn[3], rn[3], dx[3];
   int iter = 0, need_jac = !*have_jac;
   memcpy(r->ytrim, r->y, (size_t)r->ny * sizeof *r->y);
-  AB_TRY(eval(ctx, r, o, nx, x, res, rev));
+  AB_TRY(eval(ctx, r, o0, nx, x, res, rev));
   memcpy(r->ytrim, r->y, (size_t)r->ny * sizeof *r->y);
   double norm = scaled_norm(nx, res, o);
   while (norm > 1.0 && iter < o->max_iter) {

@@ -13,7 +13,8 @@
 
 static double cpu_seconds(void) {
   struct timespec ts;
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID,
+                &ts); /* this thread: an idle BLAS pool spinning after set-up is not the loop */
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
