@@ -36,6 +36,11 @@ int ab_cli_flag(ab_cli_args *a, const char *name);
 /* Numeric options: 0 absent, 1 present and valid, -1 present but invalid (error recorded in ctx). */
 int ab_cli_opt_double(ab_ctx *ctx, ab_cli_args *a, const char *name, double *val);
 int ab_cli_opt_int(ab_ctx *ctx, ab_cli_args *a, const char *name, int *val);
+/* Numeric option with one or several values: X, a range FROM:TO:N (N evenly spaced values, both ends included,
+ * FROM < TO) or a list X1,X2,... (at most AB_CLI_MAX_VALUES values). 0 absent, 1 present and valid (*v malloc'ed with
+ * *n values, the caller frees it; *multi = 1 for a range or a list, 0 for a single X), -1 invalid (error recorded). */
+#define AB_CLI_MAX_VALUES 100000
+int ab_cli_opt_values(ab_ctx *ctx, ab_cli_args *a, const char *name, double **v, int *n, int *multi);
 /* i-th positional argument (0-based), NULL if absent. */
 const char *ab_cli_positional(ab_cli_args *a, int i);
 /* After all lookups: record an error for every argument not consumed (unknown option). Returns 0 if none. */

@@ -45,8 +45,12 @@ static const command commands[] = {
      "trim the aeroelastic rotor: hover collective, or wind-tunnel trim (zero 1/rev flapping) in forward flight"},
     {"check", ab_cli_check, "aeroblade check MODEL [--rpm X | --omega X] [--json]",
      "validate a model and summarise it (mass, moments, Lock number, solidity, root centrifugal force)"},
-    {"polar", ab_cli_polar, "aeroblade polar FILE.c81 --alpha DEG --mach M [--json]",
-     "look up CL, CD, CM in a C81 airfoil table"},
+    {"polar", ab_cli_polar,
+     "aeroblade polar FILE.c81 --alpha DEG --mach M [--plot FILE.png|.svg|.pdf] [--json]\n"
+     "  --alpha and --mach each take one value, a range FROM:TO:N (N values, both ends included) or a list\n"
+     "  X1,X2,...; a range or list gives a table of points (Mach outer, alpha inner). --plot draws CL, CD, CM\n"
+     "  against alpha, a curve per Mach.",
+     "look up CL, CD, CM in a C81 airfoil table (one point, or over alpha and Mach ranges)"},
     {"inflow", ab_cli_inflow, "aeroblade inflow MODEL --ct X [--mu X] [--cmx X --cmy X] [--alpha-disk DEG] [--json]",
      "steady inflow of the model's inflow model under given loads"},
     {"convert", ab_cli_convert, "aeroblade convert FILE.bmi -o DIR", "write the aeroblade model (YAML + CSV) of a BModes input"},
@@ -128,22 +132,95 @@ int ab_cli_flag(ab_cli_args *a, const char *name) {
   return 0;
 }
 
-int ab_cli_opt_double(ab_ctx *ctx, ab_cli_args *a, const char *name, double *val) {
-  const char *s = NULL;
+/* A finite number at s ending at the end or at one of the characters of `stops`: 1 with *v and *next (the stop). */
+static int finite_number(const char *s, const char *stops, double *v, const char **next) {
   char *end;
+  errno = 0;
+  *v = strtod(s, &end);
+  if (end == s || errno == ERANGE || !isfinite(*v) || (*end != '\0' && !strchr(stops, *end))) return 0;
+  *next = end;
+  return 1;
+}
+
+int ab_cli_opt_double(ab_ctx *ctx, ab_cli_args *a, const char *name, double *val) {
+  const char *s = NULL, *end;
   double v;
   if (!ab_cli_opt_str(a, name, &s)) return 0;
   if (!s) {
     AB_ERR(ctx, AB_E_USAGE, "--%s needs a value", name);
     return -1;
   }
-  errno = 0;
-  v = strtod(s, &end);
-  if (end == s || *end != '\0' || errno == ERANGE || !isfinite(v)) {
+  if (!finite_number(s, "", &v, &end)) {
     AB_ERR(ctx, AB_E_USAGE, "--%s expects a number, got \"%s\"", name, s);
     return -1;
   }
   *val = v;
+  return 1;
+}
+
+/* FROM:TO:N into v[N] (ends included); 0, or -1 with the error recorded. */
+static int range_values(ab_ctx *ctx, const char *name, const char *s, double **v, int *n) {
+  double from, to, k;
+  const char *p;
+  if (!finite_number(s, ":", &from, &p) || *p != ':' || !finite_number(p + 1, ":", &to, &p) || *p != ':' ||
+      !finite_number(p + 1, "", &k, &p)) {
+    AB_ERR(ctx, AB_E_USAGE, "--%s expects FROM:TO:N (e.g. -4:16:21), got \"%s\"", name, s);
+    return -1;
+  }
+  if (!(to > from) || k != floor(k) || k < 2 || k > AB_CLI_MAX_VALUES) {
+    AB_ERR(ctx, AB_E_USAGE, "--%s %s: need FROM < TO and a whole N with 2 <= N <= %d", name, s, AB_CLI_MAX_VALUES);
+    return -1;
+  }
+  *n = (int)k;
+  *v = malloc((size_t)*n * sizeof **v);
+  if (!*v) {
+    AB_ERR(ctx, AB_E_NOMEM, "--%s: out of memory for %d values", name, *n);
+    return -1;
+  }
+  for (int i = 0; i < *n; i++) (*v)[i] = from + (to - from) * i / (*n - 1);
+  return 0;
+}
+
+/* X or X1,X2,... into v[n]; 0, or -1 with the error recorded. */
+static int list_values(ab_ctx *ctx, const char *name, const char *s, double **v, int *n) {
+  int k = 1;
+  const char *p = s;
+  for (const char *q = s; *q; q++) k += *q == ',';
+  if (k > AB_CLI_MAX_VALUES) {
+    AB_ERR(ctx, AB_E_USAGE, "--%s: at most %d values, got %d", name, AB_CLI_MAX_VALUES, k);
+    return -1;
+  }
+  *v = malloc((size_t)k * sizeof **v);
+  if (!*v) {
+    AB_ERR(ctx, AB_E_NOMEM, "--%s: out of memory for %d values", name, k);
+    return -1;
+  }
+  for (*n = 0; *n < k; p++) {
+    if (!finite_number(p, ",", &(*v)[(*n)++], &p)) {
+      if (k == 1)
+        AB_ERR(ctx, AB_E_USAGE, "--%s expects a number, got \"%s\"", name, s);
+      else
+        AB_ERR(ctx, AB_E_USAGE, "--%s expects a comma-separated list of numbers, got \"%s\"", name, s);
+      free(*v);
+      *v = NULL;
+      return -1;
+    }
+  }
+  return 0;
+}
+
+int ab_cli_opt_values(ab_ctx *ctx, ab_cli_args *a, const char *name, double **v, int *n, int *multi) {
+  const char *s = NULL;
+  *v = NULL;
+  *n = 0;
+  *multi = 0;
+  if (!ab_cli_opt_str(a, name, &s)) return 0;
+  if (!s) {
+    AB_ERR(ctx, AB_E_USAGE, "--%s needs a value", name);
+    return -1;
+  }
+  *multi = strchr(s, ':') || strchr(s, ',');
+  if ((strchr(s, ':') ? range_values : list_values)(ctx, name, s, v, n)) return -1;
   return 1;
 }
 
@@ -222,7 +299,8 @@ static void print_errors(const ab_ctx *ctx) {
     ab_err_format(ab_ctx_error_get(ctx, i), buf, sizeof buf);
     fprintf(stderr, "%s\n", buf);
   }
-  if (ab_ctx_error_dropped(ctx) > 0) fprintf(stderr, "aeroblade: %d more errors not shown\n", ab_ctx_error_dropped(ctx));
+  if (ab_ctx_error_dropped(ctx) > 0)
+    fprintf(stderr, "aeroblade: %d more errors not shown\n", ab_ctx_error_dropped(ctx));
 }
 
 /* OpenBLAS starts a thread per core and spins them on every BLAS call; on a blade problem's small dense blocks
@@ -285,7 +363,8 @@ int main(int argc, char **argv) {
   }
   common.json = ab_cli_flag(&args, "json");
   common.quiet = ab_cli_flag(&args, "quiet");
-  if (ab_cli_opt_str(&args, "out", &common.out_dir) && !common.out_dir) AB_ERR(ctx, AB_E_USAGE, "--out needs a directory");
+  if (ab_cli_opt_str(&args, "out", &common.out_dir) && !common.out_dir)
+    AB_ERR(ctx, AB_E_USAGE, "--out needs a directory");
   if (ab_cli_opt_str(&args, "dump-matrices", &common.dump_dir) && !common.dump_dir)
     AB_ERR(ctx, AB_E_USAGE, "--dump-matrices needs a directory");
   common.progress = !common.quiet && isatty(fileno(stderr));

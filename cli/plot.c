@@ -95,6 +95,7 @@ static void emit_panel(FILE *g, const ab_plot *p, int panel) {
       default: with = "lines lw 2"; break;
     }
     fprintf(g, "%s$p%dd%d using 1:2 with %s ", s ? ", " : "", panel, s, with);
+    if (se->dash > 0 && se->style != AB_PLOT_DASHED) fprintf(g, "dt %d ", se->dash);
     if (se->title && se->title[0]) {
       fprintf(g, "title ");
       quoted(g, se->title);
@@ -134,6 +135,8 @@ ab_status ab_cli_plot_panels(ab_ctx *ctx, const char *path, const char *title, i
   fprintf(g, "set terminal %s\nset output ", term);
   quoted(g, tmp);
   fprintf(g, "\nset encoding utf8\nset grid lc rgb '#d0d0d0'\nset key outside right top box opaque\n");
+  /* gnuplot's fifth line colour is a yellow (#f0e442) hard to see on white: a dark brown in its place */
+  fprintf(g, "set linetype 5 lc rgb '#8c510a'\n");
   if (n_panels > 1) {
     fprintf(g, "set multiplot layout %d,1 title ", n_panels);
     quoted(g, title ? title : "");

@@ -11,6 +11,7 @@ typedef struct ab_plot_series {
   int n;
   const double *x, *y; /* non-finite values break the line */
   int style;
+  int dash; /* gnuplot dash type of a line (1 solid, 2 dashed, 3 dotted, ...); 0: the style's own */
 } ab_plot_series;
 
 typedef struct ab_plot {

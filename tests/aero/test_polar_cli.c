@@ -1,5 +1,6 @@
 /* `aeroblade polar` (cli/cmd_polar.c) run as a user would: JSON contract of spec/cli.md, values equal
- * the library's interpolation, clamped flag, human output, and the usage / bad-input exits with their messages.
+ * the library's interpolation, clamped flag, human output, and the usage / bad-input exits with their messages;
+ * ranges and lists (--alpha FROM:TO:N, --mach M1,M2): every point equal to the single lookup, and the --plot file.
  * SPDX-License-Identifier: GPL-2.0-or-later */
 /* clang-format off */
 #include "ab_test.h" /* first: it sets the feature macros */
@@ -11,7 +12,7 @@
 
 #define REF AB_REFERENCE_DIR "/airfoils/"
 
-static char out_buf[16384], err_buf[16384];
+static char out_buf[65536], err_buf[16384];
 
 static void slurp(const char *path, char *buf, size_t n) {
   FILE *f = fopen(path, "r");
@@ -79,6 +80,73 @@ static void check_fail(const char *args, int expect_rc, const char *expect_msg) 
                 expect_msg, err_buf);
 }
 
+/* Point k of a --json points array: alpha, mach, cl, cd, cm (NAN where missing) and clamped. */
+static void point_values(const cJSON *pts, int k, double v[5], int *clamped) {
+  static const char *keys[5] = {"alpha", "mach", "cl", "cd", "cm"};
+  const cJSON *p = cJSON_GetArrayItem(pts, k), *c = cJSON_GetObjectItem(p, "clamped");
+  for (int i = 0; i < 5; i++) {
+    const cJSON *x = cJSON_GetObjectItem(p, keys[i]);
+    v[i] = cJSON_IsNumber(x) ? x->valuedouble : NAN;
+  }
+  *clamped = cJSON_IsBool(c) ? cJSON_IsTrue(c) : -1;
+}
+
+/* --alpha FROM:TO:N --mach LIST: na * nm points, Mach outer and alpha inner, alpha_i = FROM + (TO - FROM) i / (N - 1),
+ * and each point's numbers the very ones the single lookup `--alpha A --mach M --json` prints (exact equality). */
+static void check_sweep(const char *file, double from, double to, int na, int nm, const double *mach) {
+  char args[1024], ml[256] = "";
+  size_t k = 0;
+  for (int j = 0; j < nm; j++) k += (size_t)snprintf(ml + k, sizeof ml - k, "%s%.17g", j ? "," : "", mach[j]);
+  snprintf(args, sizeof args, "%s%s --alpha %.17g:%.17g:%d --mach %s --json", REF, file, from, to, na, ml);
+  int rc = run(args);
+  cJSON *o = cJSON_Parse(out_buf), *pts = cJSON_GetObjectItem(o, "points");
+  AB_TEST_CHECK(rc == 0 && cJSON_IsArray(pts) && cJSON_GetArraySize(pts) == na * nm,
+                "polar %s: exit 0 (got %d, %s) and %d points (got %d)", args, rc, err_buf, na * nm,
+                cJSON_IsArray(pts) ? cJSON_GetArraySize(pts) : -1);
+  AB_TEST_CHECK(cJSON_GetObjectItem(o, "cl") == NULL, "points output: no single-point \"cl\" at the top level");
+  int n_bad = 0, n_clamped = 0;
+  for (int j = 0; cJSON_IsArray(pts) && j < nm; j++) {
+    for (int i = 0; i < na && j * na + i < cJSON_GetArraySize(pts); i++) {
+      double v[5], w[5] = {NAN, NAN, NAN, NAN, NAN}, alpha = from + (to - from) * i / (na - 1);
+      int cv, cw = -2;
+      point_values(pts, j * na + i, v, &cv);
+      snprintf(args, sizeof args, "%s%s --alpha %.17g --mach %.17g --json", REF, file, alpha, mach[j]);
+      if (run(args) == 0) {
+        cJSON *one = cJSON_Parse(out_buf);
+        for (int q = 0; q < 5; q++) {
+          const cJSON *x = cJSON_GetObjectItem(one, (const char *[]){"alpha", "mach", "cl", "cd", "cm"}[q]);
+          w[q] = cJSON_IsNumber(x) ? x->valuedouble : NAN;
+        }
+        cw = cJSON_IsTrue(cJSON_GetObjectItem(one, "clamped"));
+        cJSON_Delete(one);
+      }
+      int same = v[0] == alpha && v[1] == mach[j] && cv == cw;
+      for (int q = 2; q < 5; q++) same = same && v[q] == w[q];
+      n_clamped += cv == 1;
+      if (!same && n_bad++ < 5)
+        AB_TEST_CHECK(0,
+                      "%s point %d (Mach %g, alpha %g): cl %.17g cd %.17g cm %.17g clamped %d; single lookup %.17g "
+                      "%.17g %.17g %d",
+                      file, j * na + i, mach[j], alpha, v[2], v[3], v[4], cv, w[2], w[3], w[4], cw);
+    }
+  }
+  AB_TEST_CHECK(n_bad == 0, "polar %s: all %d points equal the single lookup exactly (%d differ)", file, na * nm,
+                n_bad);
+  if (ab_test_verbose()) printf("  %s: %d points, %d clamped\n", file, na * nm, n_clamped);
+  cJSON_Delete(o);
+}
+
+static long file_size(const char *path, unsigned char head[8]) {
+  FILE *f = fopen(path, "rb");
+  long n = -1;
+  memset(head, 0, 8);
+  if (f) {
+    if (fread(head, 1, 8, f) == 8 && fseek(f, 0, SEEK_END) == 0) n = ftell(f);
+    fclose(f);
+  }
+  return n;
+}
+
 int main(void) {
   check_json("naca0012.c81", 5.0, 0.45, 0);
   check_json("naca0012.c81", -175.3, 0.77, 0);
@@ -108,6 +176,59 @@ int main(void) {
     fclose(f);
     check_fail("bad.c81 --alpha 3 --mach 0.1 --json", 1,
                "bad.c81:3:8: error: CL alpha row 1: non-numeric field \"-1.x\" in columns 8-14");
+  }
+
+  /* ranges and lists: the acceptance case of issue 18, and a table whose edges clamp (NACA 23012 ends at Mach 0.9) */
+  {
+    const double m2[2] = {0.3, 0.5}, m3[3] = {0.0, 0.72, 1.1};
+    check_sweep("naca0012.c81", -4, 16, 21, 2, m2);
+    check_sweep("NACA23012.C81", -10, 35, 4, 3, m3);
+  }
+  rc = run(REF "naca0012.c81 --alpha 0,4 --mach 0.3");
+  AB_TEST_CHECK(rc == 0 && strstr(out_buf, " 0.3000       4.0000    0.440000") && !strstr(out_buf, "alpha    "),
+                "human table of an alpha list: Mach, alpha, CL per row (CL .44 at 4 deg, Mach .3)\n%s", out_buf);
+  rc = run(REF "naca0012.c81 --alpha 0,4 --mach 0.3 --json");
+  {
+    cJSON *o = cJSON_Parse(out_buf), *pts = cJSON_GetObjectItem(o, "points");
+    double v[5];
+    int cv = -1;
+    if (cJSON_GetArraySize(pts) == 2) point_values(pts, 1, v, &cv);
+    AB_TEST_CHECK(rc == 0 && cv == 0 && v[0] == 4 && v[1] == 0.3 && v[2] == 0.44,
+                  "a list of two alphas at one Mach gives points (second: alpha 4, CL .44)");
+    cJSON_Delete(o);
+  }
+  check_fail(REF "naca0012.c81 --alpha 0:10 --mach 0.3", 1,
+             "aeroblade: error: --alpha expects FROM:TO:N (e.g. -4:16:21), got \"0:10\"");
+  check_fail(REF "naca0012.c81 --alpha 10:0:5 --mach 0.3", 1,
+             "aeroblade: error: --alpha 10:0:5: need FROM < TO and a whole N with 2 <= N <= 100000");
+  check_fail(REF "naca0012.c81 --alpha 0:10:2.5 --mach 0.3", 1, "need FROM < TO and a whole N");
+  check_fail(REF "naca0012.c81 --alpha 3 --mach 0.3,x", 1,
+             "aeroblade: error: --mach expects a comma-separated list of numbers, got \"0.3,x\"");
+  check_fail(REF "naca0012.c81 --alpha 3 --mach 0.3,", 1, "--mach expects a comma-separated list of numbers");
+  check_fail(REF "naca0012.c81 --alpha 3 --mach 0.3,-0.2", 1, "aeroblade: error: polar: --mach must be >= 0, got -0.2");
+
+  /* --plot: CL, CD, CM against alpha, a curve per Mach; a whole PNG / SVG of plausible size (a 1100 x 1260 picture
+   * of three panels with axes, legend and 2 x 21 points is tens of kB; an empty frame or a stub is far smaller) */
+  {
+    unsigned char h[8];
+    long n;
+    remove("polar_sweep.png");
+    rc = run(REF "naca0012.c81 --alpha -4:16:21 --mach 0.3,0.5 --plot polar_sweep.png --json");
+    n = file_size("polar_sweep.png", h);
+    AB_TEST_CHECK(rc == 0 && memcmp(h, "\x89PNG\r\n\x1a\n", 8) == 0 && n > 20000 && n < 2000000,
+                  "polar --plot PNG written (exit %d, %ld bytes; %s)", rc, n, err_buf);
+    {
+      cJSON *o = cJSON_Parse(out_buf), *p = cJSON_GetObjectItem(o, "plot");
+      AB_TEST_CHECK(cJSON_IsString(p) && strcmp(p->valuestring, "polar_sweep.png") == 0, "JSON names the plot file");
+      cJSON_Delete(o);
+    }
+    remove("polar_sweep.svg");
+    rc = run(REF "naca0012.c81 --alpha -4:16:21 --mach 0.3,0.5 --plot polar_sweep.svg");
+    n = file_size("polar_sweep.svg", h);
+    AB_TEST_CHECK(rc == 0 && n > 20000 && strstr(out_buf, "plot written to polar_sweep.svg"),
+                  "polar --plot SVG written (exit %d, %ld bytes)", rc, n);
+    check_fail(REF "naca0012.c81 --alpha -4:16:21 --mach 0.3 --plot polar.gif", 1,
+               "expected a .png, .svg or .pdf name");
   }
   return ab_test_summary();
 }
