@@ -4,8 +4,10 @@
  *
  * <dir>/<stem>.yaml and <dir>/<stem>_sections.csv, each written atomically (ab_atomic_file_*): nothing partial
  * ever appears under the target names. Numbers are printed with the fewest digits (15, 16 or 17) that read back
- * to the same double, so SI values round-trip exactly; angles go back to degrees and the rotor speed to
- * speed_rpm (one multiplication each way, so those round-trip to within a couple of units in the last place).
+ * to the same double, so SI values round-trip exactly; angles go back to degrees and the rotor speed to speed_rpm
+ * as the shortest decimal that the reader's multiplication (x * AB_DEG, x * AB_RPM) turns back into the same
+ * double: exact, and free of the noise of a plain division (12.1 rpm, not 12.100000000000001). The speed goes
+ * as `speed` (rad/s) instead when that is shorter or no rpm decimal is exact.
  * Blocks that only hold defaults (structure, operating, simulation) are left out. */
 #define _XOPEN_SOURCE 700 /* realpath */
 #include <errno.h>
@@ -28,15 +30,34 @@ static const char *const COL_UNIT[AB_INPUT_NCOL] = {"m", "kg/m", "N m^2", "N m^2
 
 static int col_is_angle(int c) { return c == AB_INPUT_COL_TWIST || c == AB_INPUT_COL_INERTIA_TWIST; }
 
-/* Shortest of %.15g, %.16g, %.17g that reads back to x (never "-0"). */
-static const char *num(char *buf, size_t n, double x) {
-  if (x == 0.0) x = 0.0;
+/* The SI value x written in the unit `unit` (AB_DEG, AB_RPM; 1 for SI): the shortest of %.15g, %.16g, %.17g of
+ * x / unit, or of a neighbour of it one unit in the last place away, that the reader's strtod(s) * unit (input/model.c,
+ * input/sections.c) turns back into x exactly, never "-0". Not simply x / unit: 12.1 rpm read as 12.1 * AB_RPM
+ * and divided back gives 12.100000000000001, the noise a converted model would otherwise carry. When no decimal
+ * reproduces x (no double times unit rounds to it), the nearest: 17 digits of x / unit, and put_num returns 0. */
+static int put_num(char *buf, size_t n, double x, double unit) {
+  double v = x / unit, cand[3];
+  if (x == 0.0) x = v = 0.0;
+  cand[0] = v;
+  cand[1] = nextafter(v, INFINITY);
+  cand[2] = nextafter(v, -INFINITY);
   for (int prec = 15; prec <= 17; prec++) {
-    snprintf(buf, n, "%.*g", prec, x);
-    if (strtod(buf, NULL) == x) break;
+    for (int k = 0; k < 3; k++) {
+      snprintf(buf, n, "%.*g", prec, cand[k]);
+      if (strtod(buf, NULL) * unit == x) return 1;
+    }
   }
+  snprintf(buf, n, "%.17g", v);
+  return 0;
+}
+
+static const char *num_in(char *buf, size_t n, double x, double unit) {
+  put_num(buf, n, x, unit);
   return buf;
 }
+
+/* Shortest of %.15g, %.16g, %.17g that reads back to x (never "-0"). */
+static const char *num(char *buf, size_t n, double x) { return num_in(buf, n, x, 1.0); }
 
 /* A YAML double-quoted scalar. */
 static void put_quoted(FILE *f, const char *s) {
@@ -119,8 +140,7 @@ static ab_status write_csv(ab_ctx *ctx, const ab_input_model *m, FILE *f) {
       double v;
       if (!s->col[c]) continue;
       v = s->col[c][i];
-      if (col_is_angle(c)) v /= AB_DEG;
-      fprintf(f, "%s%s", first ? "" : ",", num(b, sizeof b, v));
+      fprintf(f, "%s%s", first ? "" : ",", num_in(b, sizeof b, v, col_is_angle(c) ? AB_DEG : 1.0));
       first = 0;
     }
     if (s->airfoil) {
@@ -159,8 +179,14 @@ static ab_status write_yaml(ab_ctx *ctx, const ab_input_model *m, const char *cs
   fputs("\nrotor:\n", f);
   fprintf(f, "  blades: %d\n", m->rotor.blades);
   fprintf(f, "  radius: %s\n", num(b, sizeof b, m->rotor.radius));
-  fprintf(f, "  speed_rpm: %s\n", num(b, sizeof b, m->rotor.omega / AB_RPM));
-  fprintf(f, "  precone: %s\n", num(b, sizeof b, m->rotor.precone / AB_DEG));
+  { /* rpm, unless rad/s is exact with fewer digits (a model given in rad/s) or no rpm gives this speed exactly */
+    char rad[40];
+    if (put_num(b, sizeof b, m->rotor.omega, AB_RPM) && strlen(b) <= strlen(num(rad, sizeof rad, m->rotor.omega)))
+      fprintf(f, "  speed_rpm: %s\n", b);
+    else
+      fprintf(f, "  speed: %s\n", num(rad, sizeof rad, m->rotor.omega));
+  }
+  fprintf(f, "  precone: %s\n", num_in(b, sizeof b, m->rotor.precone, AB_DEG));
 
   fputs("blade:\n  root:\n", f);
   fprintf(f, "    type: %s\n", m->root.type == AB_INPUT_ROOT_HINGED ? "hinged" : "clamped");
@@ -171,7 +197,7 @@ static ab_status write_yaml(ab_ctx *ctx, const ab_input_model *m, const char *cs
     fprintf(f, "    lag_spring: %s\n", num(b, sizeof b, m->root.lag_spring));
     fprintf(f, "    lag_damper: %s\n", num(b, sizeof b, m->root.lag_damper));
   }
-  fprintf(f, "  pitch: %s\n", num(b, sizeof b, m->pitch / AB_DEG));
+  fprintf(f, "  pitch: %s\n", num_in(b, sizeof b, m->pitch, AB_DEG));
   if (m->n_nodes > 0 && m->nodes) {
     fputs("  nodes: [", f);
     for (int i = 0; i < m->n_nodes; i++) fprintf(f, "%s%s", i ? ", " : "", num(b, sizeof b, m->nodes[i]));
@@ -284,16 +310,16 @@ static ab_status write_yaml(ab_ctx *ctx, const ab_input_model *m, const char *cs
     fprintf(f, "  density: %s\n", num(b, sizeof b, o->density));
     fprintf(f, "  sound_speed: %s\n", num(b, sizeof b, o->sound_speed));
     fprintf(f, "  mu: %s\n", num(b, sizeof b, o->mu));
-    fprintf(f, "  shaft_tilt: %s\n", num(b, sizeof b, o->shaft_tilt / AB_DEG));
-    fprintf(f, "  collective: %s\n", num(b, sizeof b, o->collective / AB_DEG));
-    fprintf(f, "  cyclic_c: %s\n", num(b, sizeof b, o->cyclic_c / AB_DEG));
-    fprintf(f, "  cyclic_s: %s\n", num(b, sizeof b, o->cyclic_s / AB_DEG));
+    fprintf(f, "  shaft_tilt: %s\n", num_in(b, sizeof b, o->shaft_tilt, AB_DEG));
+    fprintf(f, "  collective: %s\n", num_in(b, sizeof b, o->collective, AB_DEG));
+    fprintf(f, "  cyclic_c: %s\n", num_in(b, sizeof b, o->cyclic_c, AB_DEG));
+    fprintf(f, "  cyclic_s: %s\n", num_in(b, sizeof b, o->cyclic_s, AB_DEG));
     if (o->has_trim) fprintf(f, "  trim: {ct: %s}\n", num(b, sizeof b, o->trim_ct));
   }
 
   if (m->simulation.dpsi != 2.0 * AB_DEG || m->simulation.revs != 20) {
     fputs("simulation:\n", f);
-    fprintf(f, "  dpsi: %s\n", num(b, sizeof b, m->simulation.dpsi / AB_DEG));
+    fprintf(f, "  dpsi: %s\n", num_in(b, sizeof b, m->simulation.dpsi, AB_DEG));
     fprintf(f, "  revs: %d\n", m->simulation.revs);
   }
   (void)ctx;

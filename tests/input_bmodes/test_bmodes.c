@@ -674,10 +674,9 @@ static void test_write_files(ab_ctx *ctx) {
   ab_input_model_destroy(&m);
 }
 
-/* bmi -> write -> ab_input_model_read gives the same model (1e-15 relative). */
-static int model_diff(const ab_input_model *a, const ab_input_model *b) {
+/* Fields of a and b that differ by more than t relative (t = 0: not bit-identical). */
+static int model_diff(const ab_input_model *a, const ab_input_model *b, double t) {
   int d = 0;
-  const double t = ULP4;
   d += strcmp(a->name, b->name) != 0;
   d += a->rotor.blades != b->rotor.blades;
   d += !same(a->rotor.radius, b->rotor.radius, t) + !same(a->rotor.omega, b->rotor.omega, t);
@@ -732,8 +731,10 @@ static void test_round_trip(ab_ctx *ctx) {
     st = ab_input_model_read(ctx, yaml, &b);
     AB_TEST_CHECK(st == AB_OK && b, "read back %s: %s", yaml, first_msg(ctx, buf, sizeof buf));
     if (b) {
-      int d = model_diff(a, b);
-      AB_TEST_CHECK(d == 0, "%s: bmi -> yaml -> model equal to 1e-15 relative (%d differences)", path, d);
+      /* the writer prints the shortest decimal the reader turns back into the same double, angles and rpm
+       * included (input/model_write.c num_in): bit-identical, not merely 1e-15 */
+      int d = model_diff(a, b, 0.0);
+      AB_TEST_CHECK(d == 0, "%s: bmi -> yaml -> model bit-identical (%d differences)", path, d);
       AB_TEST_CHECK(strcmp(b->format, "yaml") == 0, "read back as yaml");
     }
     ab_input_model_destroy(&a);
@@ -791,7 +792,7 @@ static const char *RICH_YAML =
 
 static int rich_diff(const ab_input_model *a, const ab_input_model *b) {
   int d = 0;
-  const double t = ULP4;
+  const double t = 0.0; /* bit-identical: the writer's numbers read back to the same doubles */
   const ab_input_aero *x = &a->aero, *y = &b->aero;
   const ab_input_damping *p = &a->structure.damping, *q = &b->structure.damping;
   d += !same(a->root.pitch_spring, b->root.pitch_spring, t) + !same(a->root.flap_spring, b->root.flap_spring, t);
@@ -833,8 +834,8 @@ static void test_rich_round_trip(ab_ctx *ctx) {
   st = ab_input_model_read(ctx, "rich_out.yaml", &b);
   AB_TEST_CHECK(st == AB_OK && b, "rich_out.yaml reads back: %s", first_msg(ctx, buf, sizeof buf));
   if (b) {
-    int d = model_diff(a, b), e = rich_diff(a, b);
-    AB_TEST_CHECK(d == 0 && e == 0, "YAML -> write -> YAML: %d + %d differences (1e-15 relative)", d, e);
+    int d = model_diff(a, b, 0.0), e = rich_diff(a, b);
+    AB_TEST_CHECK(d == 0 && e == 0, "YAML -> write -> YAML: %d + %d differences (bit-identical)", d, e);
     AB_TEST_CHECK(b->root.type == AB_INPUT_ROOT_HINGED && b->n_elements == 13 && b->n_point_masses == 2 &&
                       b->aero.present && b->aero.inflow == AB_INPUT_INFLOW_PETERS_HE,
                   "hinged, 13 elements, 2 point masses, aero with Peters-He read back");
