@@ -417,6 +417,33 @@ cleanup:
   return st;
 }
 
+/* A header of one field holding ';' or a tab is a table written with another separator (a spreadsheet's
+ * "CSV" in a locale with decimal commas, or tab-separated text): one error at the first separator, instead of an
+ * unknown column and a "missing required column" for every name. */
+static ab_status check_separator(ab_input_diag *d, const ab_input_cell *h, int ncol) {
+  const char *semi, *tab, *sep;
+  char q[96];
+  if (ncol != 1 || h->reported) return AB_OK;
+  semi = memchr(h->text, ';', h->len);
+  tab = memchr(h->text, '\t', h->len);
+  sep = semi && (!tab || semi < tab) ? semi : tab;
+  if (!sep) return AB_OK;
+  if (sep == semi) {
+    ab_input_quote(h->text, h->len, q, sizeof q);
+    ab_input_diag_add(d, (ab_srcloc){h->loc.file, h->loc.line, h->loc.col + (int)(sep - h->text)},
+                      "the header \"%s\" is one column: columns separated by ';'? expected ',' between the column "
+                      "names (r,mass,EI_flap,...)",
+                      q);
+  } else {
+    ab_input_quote(h->text, (size_t)(sep - h->text), q, sizeof q);
+    ab_input_diag_add(d, (ab_srcloc){h->loc.file, h->loc.line, h->loc.col + (int)(sep - h->text)},
+                      "the header is one column, with a tab after \"%s\": columns separated by tabs? expected ',' "
+                      "between the column names (r,mass,EI_flap,...)",
+                      q);
+  }
+  return AB_E_INPUT;
+}
+
 ab_status ab_input_sections_read_csv(ab_input_diag *d, const char *path, ab_srcloc named_at,
                                      const ab_input_sec_rules *rules, ab_input_sections *out) {
   ab_status st = AB_OK;
@@ -451,6 +478,7 @@ ab_status ab_input_sections_read_csv(ab_input_diag *d, const char *path, ab_srcl
     goto cleanup;
   }
   t.ncol = p.row_start[1] - p.row_start[0];
+  AB_TRY(check_separator(d, &p.cells[0], t.ncol));
   t.head = p.cells;
   t.head_loc = p.row_loc[0];
   t.nrow = p.n_rows - 1;
