@@ -8,6 +8,11 @@
 #include "cli/cli.h"
 #include "coupling/ab_coupling.h"
 
+/* Largest plausible thrust coefficient on disk area and tip speed: blade stall bounds CT / sigma near 0.12-0.15
+ * and rotor solidities stay below about 0.15, so real rotors give 0.002-0.02; 0.1 leaves a factor of five, and a
+ * value above it is nearly always a percentage or CT / sigma given by mistake. */
+#define CT_PLAUSIBLE_MAX 0.1
+
 int ab_cli_trim(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
   ab_status st = AB_OK;
   ab_input_model *model = NULL;
@@ -30,6 +35,10 @@ int ab_cli_trim(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
     goto cleanup;
   }
   AB_CHECK(path, AB_E_USAGE, "trim: missing MODEL (usage: aeroblade trim MODEL --ct X [--mu X])");
+  AB_CHECK(rct == 0 || (ct > 0.0 && ct <= CT_PLAUSIBLE_MAX), AB_E_USAGE,
+           "--ct %.15g: a thrust coefficient is typically 0.002-0.02 (CT = T / (rho pi R^2 (Omega R)^2)); was a "
+           "percentage or CT/sigma given?",
+           ct);
   AB_CHECK(rm == 0 || mu >= 0.0, AB_E_USAGE, "trim: --mu must be >= 0, got %g", mu);
   AB_CHECK(rn == 0 || modes >= 1, AB_E_USAGE, "trim: --modes must be >= 1, got %d", modes);
   if (ri) AB_TRY(ab_coupling_integrator_parse(ctx, integ_name, &o.integrator));

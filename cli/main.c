@@ -41,7 +41,9 @@ static const command commands[] = {
      "aeroblade simulate MODEL [--revs N] [--dpsi DEG] [--collective DEG] [--mu X] [--modes N] [--history FILE.csv]\n"
      "                         [--integrator rk4|abm4|auto] [--json]",
      "time simulation of the modal-reduced aeroelastic rotor (history CSV, real-time factor)"},
-    {"trim", ab_cli_trim, "aeroblade trim MODEL --ct X [--mu X] [--modes N] [--integrator rk4|abm4|auto] [--json]",
+    {"trim", ab_cli_trim,
+     "aeroblade trim MODEL --ct X [--mu X] [--modes N] [--integrator rk4|abm4|auto] [--json]\n"
+     "  --ct: thrust coefficient CT = T / (rho pi R^2 (Omega R)^2), 0 < X <= 0.1 (real rotors: 0.002-0.02)",
      "trim the aeroelastic rotor: hover collective, or wind-tunnel trim (zero 1/rev flapping) in forward flight"},
     {"check", ab_cli_check, "aeroblade check MODEL [--rpm X | --omega X] [--json]",
      "validate a model and summarise it (mass, moments, Lock number, solidity, root centrifugal force)"},

@@ -114,6 +114,20 @@ for args, msg in [(("modes",), "missing MODEL"),
     rc, out, err = run(*args)
     check(rc == 1 and msg in err and out.strip() == "", "usage error %s -> exit 1 with '%s' (got %d: %s)" % (args[1:], msg, rc, err.strip()))
 
+# --- trim --ct: an implausible thrust coefficient is refused before any work, with a hint (issue 18) -----------------
+# CT = T / (rho pi R^2 (Omega R)^2) is 0.002-0.02 on real rotors; 6 (a percentage? CT/sigma?), 0 and negatives are not
+hint = "a thrust coefficient is typically 0.002-0.02 (CT = T / (rho pi R^2 (Omega R)^2)); was a percentage or CT/sigma given?"
+for ct in ("6", "0.6", "0.1000001", "0", "-0.006"):
+    rc, out, err = run("trim", ex("ghm.yaml"), "--ct", ct)
+    want = "aeroblade: error: --ct %s: %s" % (ct, hint)
+    check(rc == 1 and err.strip() == want and out.strip() == "",
+          "trim --ct %s -> exit 1 with the hint (got %d: %s)" % (ct, rc, err.strip()))
+rc, out, err = run("trim", ex("ghm.yaml"), "--ct", "6", "--json")
+check(rc == 1 and out.strip() == "", "trim --ct 6 --json: exit 1, no JSON (got %d)" % rc)
+rc, out, err = run("trim", ex("ghm.yaml"), "--ct", "0.006", "--json")
+check(rc == 0 and json.loads(out)["converged"] and abs(json.loads(out)["ct"] - 0.006) < 1e-6,
+      "trim --ct 0.006 still trims (got %d: %s)" % (rc, err.strip()))
+
 # --- bad-input catalogue: every case exits 1 with exactly its located messages and no numbers -------------------
 # tests/input/invalid/NN_what.yaml + NN_what.expect (one expected message per line, as the user sees them; an optional first
 # line "# status AB_E_..." names the library status, all of them input-class: exit 1). Run from the catalogue directory, as
