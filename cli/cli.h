@@ -45,6 +45,9 @@ int ab_cli_opt_values(ab_ctx *ctx, ab_cli_args *a, const char *name, double **v,
 const char *ab_cli_positional(ab_cli_args *a, int i);
 /* After all lookups: record an error for every argument not consumed (unknown option). Returns 0 if none. */
 int ab_cli_unused(ab_ctx *ctx, ab_cli_args *a);
+/* mkdir -p: create dir and any missing parents (an existing directory is fine). AB_E_IO with
+ * "<what>: cannot create directory DIR: <reason>" when a part exists as a file or cannot be made. */
+ab_status ab_cli_mkdir_p(ab_ctx *ctx, const char *what, const char *dir);
 /* Join --out DIR and a file name into buf. */
 const char *ab_cli_out_path(const ab_cli_common *c, const char *name, char *buf, size_t n);
 

@@ -7,11 +7,9 @@
  * created when missing (one level). A YAML model is accepted too (it is rewritten in normal form). */
 #define _POSIX_C_SOURCE 200809L
 #include <cjson/cJSON.h>
-#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 
 #include "cli/cli.h"
 #include "input/ab_input.h"
@@ -56,10 +54,7 @@ int ab_cli_convert(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
     st = AB_E_NOMEM;
     goto cleanup;
   }
-  if (mkdir(dir, 0777) != 0 && errno != EEXIST) {
-    st = AB_ERR(ctx, AB_E_IO, "convert: cannot create directory %s: %s", dir, strerror(errno));
-    goto cleanup;
-  }
+  AB_TRY(ab_cli_mkdir_p(ctx, "convert", dir));
   AB_TRY(ab_input_model_write(ctx, m, dir, stem));
   snprintf(yaml, sizeof yaml, "%s/%s.yaml", dir, stem);
   snprintf(csv, sizeof csv, "%s/%s_sections.csv", dir, stem);

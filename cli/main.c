@@ -10,6 +10,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cjson/cJSON.h>
@@ -21,6 +22,7 @@ typedef struct command {
   ab_cli_command_fn fn;
   const char *usage;
   const char *summary;
+  int no_files; /* writes no files: --out DIR is not created for it */
 } command;
 
 static const command commands[] = {
@@ -28,36 +30,37 @@ static const command commands[] = {
      "aeroblade modes MODEL [--rpm X | --omega X] [--modes N] [--element timoshenko|flt] [--elements N] [--H X]\n"
      "                      [--coriolis] [--shapes FILE.csv] [--plot FILE.png|.svg|.pdf] [--dump-matrices DIR]\n"
      "                      [--method arpack|dense] [--json]",
-     "rotating natural frequencies and mode shapes"},
+     "rotating natural frequencies and mode shapes", 0},
     {"fan", ab_cli_fan,
      "aeroblade fan MODEL --rpm FROM:TO:N [--modes N] [--element timoshenko|flt] [--elements N] [--H X]\n"
      "                    [--plot FILE.png|.svg|.pdf] [--per-rev] [--json]",
-     "fan (Campbell) diagram: frequencies over a rotor-speed sweep, MAC-tracked branches, per-rev crossings"},
+     "fan (Campbell) diagram: frequencies over a rotor-speed sweep, MAC-tracked branches, per-rev crossings", 0},
     {"hstudy", ab_cli_hstudy,
      "aeroblade hstudy MODEL --H 0.5,0.75,1,1.5,2 [--rpm X] [--modes N] [--H-flap X] [--H-lag X] [--H-torsion X]\n"
      "                       [--H-axial X] [--mass-factor X] [--response [--revs N]] [--plot FILE] [--json]",
-     "stiffness-factor study: frequencies versus H (H scales structural stiffness only)"},
+     "stiffness-factor study: frequencies versus H (H scales structural stiffness only)", 0},
     {"simulate", ab_cli_simulate,
      "aeroblade simulate MODEL [--revs N] [--dpsi DEG] [--collective DEG] [--mu X] [--modes N] [--history FILE.csv]\n"
      "                         [--integrator rk4|abm4|auto] [--json]",
-     "time simulation of the modal-reduced aeroelastic rotor (history CSV, real-time factor)"},
+     "time simulation of the modal-reduced aeroelastic rotor (history CSV, real-time factor)", 0},
     {"trim", ab_cli_trim,
      "aeroblade trim MODEL --ct X [--mu X] [--modes N] [--integrator rk4|abm4|auto] [--json]\n"
      "  --ct: thrust coefficient CT = T / (rho pi R^2 (Omega R)^2), 0 < X <= 0.1 (real rotors: 0.002-0.02)",
-     "trim the aeroelastic rotor: hover collective, or wind-tunnel trim (zero 1/rev flapping) in forward flight"},
+     "trim the aeroelastic rotor: hover collective, or wind-tunnel trim (zero 1/rev flapping) in forward flight", 1},
     {"check", ab_cli_check, "aeroblade check MODEL [--rpm X | --omega X] [--json]",
-     "validate a model and summarise it (mass, moments, Lock number, solidity, root centrifugal force)"},
+     "validate a model and summarise it (mass, moments, Lock number, solidity, root centrifugal force)", 0},
     {"polar", ab_cli_polar,
      "aeroblade polar FILE.c81 --alpha DEG --mach M [--plot FILE.png|.svg|.pdf] [--json]\n"
      "  --alpha and --mach each take one value, a range FROM:TO:N (N values, both ends included) or a list\n"
      "  X1,X2,...; a range or list gives a table of points (Mach outer, alpha inner). --plot draws CL, CD, CM\n"
      "  against alpha, a curve per Mach.",
-     "look up CL, CD, CM in a C81 airfoil table (one point, or over alpha and Mach ranges)"},
+     "look up CL, CD, CM in a C81 airfoil table (one point, or over alpha and Mach ranges)", 0},
     {"inflow", ab_cli_inflow, "aeroblade inflow MODEL --ct X [--mu X] [--cmx X --cmy X] [--alpha-disk DEG] [--json]",
-     "steady inflow of the model's inflow model under given loads"},
-    {"convert", ab_cli_convert, "aeroblade convert FILE.bmi -o DIR", "write the aeroblade model (YAML + CSV) of a BModes input"},
+     "steady inflow of the model's inflow model under given loads", 1},
+    {"convert", ab_cli_convert, "aeroblade convert FILE.bmi -o DIR",
+     "write the aeroblade model (YAML + CSV) of a BModes input", 0},
     {"export", ab_cli_export, "aeroblade export MODEL --format mat|json -o FILE [--modes N] [--json]",
-     "export the reduced blade for a flight model (MAT v5 or JSON, spec/export-format.md)"},
+     "export the reduced blade for a flight model (MAT v5 or JSON, spec/export-format.md)", 0},
 };
 #define N_COMMANDS ((int)(sizeof commands / sizeof commands[0]))
 
@@ -70,7 +73,7 @@ static void usage(FILE *f) {
   fprintf(f,
           "\ncommon options:\n"
           "  --json              one JSON object on stdout (schemas: spec/cli.md)\n"
-          "  --out DIR           directory for output files (CSV, plots, exports)\n"
+          "  --out DIR           directory for output files (CSV, plots, exports); created if missing\n"
           "  --dump-matrices DIR write the constrained global matrices (Matrix Market)\n"
           "  --quiet             no progress on stderr\n"
           "  --help              this text, or a command's options: aeroblade <command> --help\n"
@@ -279,6 +282,30 @@ const char *ab_cli_out_path(const ab_cli_common *c, const char *name, char *buf,
   return buf;
 }
 
+ab_status ab_cli_mkdir_p(ab_ctx *ctx, const char *what, const char *dir) {
+  struct stat sb;
+  char *p;
+  int err = 0;
+  if (!dir[0]) return AB_ERR(ctx, AB_E_USAGE, "%s: empty directory name", what);
+  if (!(p = ab_strdup(ctx, dir))) return AB_E_NOMEM; /* recorded by ab_malloc */
+  /* each parent in turn, then the directory itself */
+  for (char *q = p + 1;; q++) {
+    char keep = *q;
+    if (keep != '/' && keep != '\0') continue;
+    if (q[-1] != '/') { /* not a doubled or trailing slash */
+      *q = '\0';
+      if (mkdir(p, 0777) != 0 && errno != EEXIST) err = errno;
+      *q = keep;
+    }
+    if (err || !keep) break;
+  }
+  ab_free(p);
+  if (!err && stat(dir, &sb) != 0) err = errno;
+  if (!err && !S_ISDIR(sb.st_mode)) err = ENOTDIR;
+  if (err) return AB_ERR(ctx, AB_E_IO, "%s: cannot create directory %s: %s", what, dir, strerror(err));
+  return AB_OK;
+}
+
 void ab_cli_json_print(void *obj) {
   char *s = cJSON_Print((cJSON *)obj);
   if (s) {
@@ -371,6 +398,9 @@ int main(int argc, char **argv) {
     AB_ERR(ctx, AB_E_USAGE, "--dump-matrices needs a directory");
   common.progress = !common.quiet && isatty(fileno(stderr));
 
+  /* --out DIR: created (with its parents) for the commands that write files into it */
+  if (ab_ctx_error_count(ctx) == 0 && common.out_dir && !cmd->no_files)
+    (void)ab_cli_mkdir_p(ctx, "--out", common.out_dir);
   if (ab_ctx_error_count(ctx) == 0)
     rc = cmd->fn(ctx, &args, &common);
   else

@@ -4,7 +4,6 @@
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
-#include <sys/stat.h>
 
 #include <cjson/cJSON.h>
 
@@ -92,11 +91,7 @@ ab_status ab_cli_dump_matrices(ab_ctx *ctx, const ab_beam *b, const char *dir) {
               {"Komega.mtx", ab_beam_Komega(b), "aeroblade coefficient of Omega^2: K(Omega) = H Ke + Omega^2 Komega"},
               {"G.mtx", ab_beam_G(b), "aeroblade gyroscopic matrix per unit Omega (term Omega G q')"},
               {"C.mtx", ab_beam_C(b), "aeroblade damping matrix C"}};
-  if (mkdir(dir, 0777) != 0) {
-    struct stat sb;
-    if (stat(dir, &sb) != 0 || !S_ISDIR(sb.st_mode))
-      return AB_ERR(ctx, AB_E_IO, "--dump-matrices: cannot create directory %s", dir);
-  }
+  AB_TRY(ab_cli_mkdir_p(ctx, "--dump-matrices", dir));
   for (size_t i = 0; i < sizeof mats / sizeof mats[0]; i++) {
     if (!mats[i].A) continue;
     snprintf(path, sizeof path, "%s/%s", dir, mats[i].name);

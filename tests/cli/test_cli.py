@@ -128,6 +128,35 @@ rc, out, err = run("trim", ex("ghm.yaml"), "--ct", "0.006", "--json")
 check(rc == 0 and json.loads(out)["converged"] and abs(json.loads(out)["ct"] - 0.006) < 1e-6,
       "trim --ct 0.006 still trims (got %d: %s)" % (rc, err.strip()))
 
+# --- --out DIR is created with its parents (mkdir -p) by every command that writes files into it (issue 18) ----------
+import shutil
+outroot = os.path.join(A.work, "out_created")
+shutil.rmtree(outroot, ignore_errors=True)
+airfoil = os.path.join(A.tests, "reference", "airfoils", "naca0012.c81")
+bmi = os.path.join(A.tests, "reference", "bmodes", "Test01_nonunif_blade.bmi")
+for name, args, written in [
+        ("modes", ("modes", ex("uniform_beam.yaml"), "--modes", "4", "--shapes", "s.csv"), "s.csv"),
+        ("modes-dump", ("modes", ex("uniform_beam.yaml"), "--modes", "4", "--dump-matrices", "mats"), "mats/M.mtx"),
+        ("fan", ("fan", ex("uniform_beam.yaml"), "--rpm", "0:60:3", "--modes", "4", "--plot", "f.svg"), "f.svg"),
+        ("hstudy", ("hstudy", ex("uniform_beam.yaml"), "--H", "1,2", "--modes", "4", "--plot", "h.svg"), "h.svg"),
+        ("simulate", ("simulate", ex("ghm.yaml"), "--revs", "1", "--history", "h.csv"), "h.csv"),
+        ("export", ("export", ex("ghm.yaml"), "--format", "json", "-o", "g.json"), "g.json"),
+        ("polar", ("polar", airfoil, "--alpha", "0:10:3", "--mach", "0.3", "--plot", "p.svg"), "p.svg"),
+        ("convert", ("convert", bmi), "Test01_nonunif_blade.yaml")]:
+    d = os.path.join(outroot, name, "two", "levels")
+    rc, out, err = run(*(args + ("--out", d, "--quiet")))
+    check(rc == 0 and os.path.isfile(os.path.join(d, written)),
+          "%s --out %s: directory created, %s written in it (exit %d: %s)" % (name, d, written, rc, err.strip()))
+rc, out, err = run("polar", airfoil, "--alpha", "3", "--mach", "0.3", "--out", os.path.join(outroot, "polar", "two"))
+check(rc == 0 and "CL" in out, "--out on an existing directory is fine (exit %d: %s)" % (rc, err.strip()))
+blocker = os.path.join(outroot, "a_file")
+open(blocker, "w").close()
+rc, out, err = run("polar", airfoil, "--alpha", "3", "--mach", "0.3", "--plot", "p.png", "--out", os.path.join(blocker, "x"))
+check(rc == 1 and err.strip() == "aeroblade: error: --out: cannot create directory %s: Not a directory" % os.path.join(blocker, "x")
+      and out == "", "--out under a file: exit 1 with the reason (got %d: %s)" % (rc, err.strip()))
+rc, out, err = run("trim", ex("ghm.yaml"), "--ct", "0.006", "--out", os.path.join(outroot, "trim"))
+check(rc == 0 and not os.path.exists(os.path.join(outroot, "trim")), "trim writes no file: its --out is not created")
+
 # --- bad-input catalogue: every case exits 1 with exactly its located messages and no numbers -------------------
 # tests/input/invalid/NN_what.yaml + NN_what.expect (one expected message per line, as the user sees them; an optional first
 # line "# status AB_E_..." names the library status, all of them input-class: exit 1). Run from the catalogue directory, as
