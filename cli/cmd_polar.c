@@ -6,6 +6,7 @@
  * the edge and reported as clamped. One alpha and one Mach give the single-point output; a range or a
  * list in either gives a table of points, Mach outer, alpha inner, each the same lookup as the single point. */
 #include <cjson/cJSON.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 
@@ -21,44 +22,52 @@ typedef struct polar_grid {
   const ab_aero_coeffs *co;
 } polar_grid;
 
-/* CL, CD, CM against alpha in three panels, one curve per Mach (colour and dash pattern by Mach). */
+/* CL, CD, CM in three panels: against alpha, a curve per Mach (colour and dash pattern by Mach); or, with a single
+ * alpha and several Mach numbers, against Mach. */
 static ab_status polar_plot(ab_ctx *ctx, const polar_grid *g, const char *path, const char *title) {
   ab_status st = AB_OK;
-  int na = g->na, nm = g->nm;
+  const int vs_mach = g->na == 1 && g->nm > 1;
+  const int nc = vs_mach ? 1 : g->nm, np = vs_mach ? g->nm : g->na; /* curves, points per curve */
+  const size_t cstride = vs_mach ? 0 : (size_t)g->na, pstride = vs_mach ? (size_t)g->na : 1; /* into g->co */
+  const double *x = vs_mach ? g->mach : g->alpha_deg;
   ab_plot_series *se = NULL;
-  double *y = NULL;
+  double *y = NULL, x0 = x[0], x1 = x[0];
   char(*names)[48] = NULL;
   char ttl[600];
-  AB_ALLOC(se, (size_t)3 * nm);
-  AB_ALLOC(y, (size_t)3 * nm * na);
-  AB_ALLOC(names, nm);
-  for (int j = 0; j < nm; j++) {
-    snprintf(names[j], sizeof names[j], "M = %g", g->mach[j]);
+  AB_ALLOC(se, (size_t)3 * nc);
+  AB_ALLOC(y, (size_t)3 * nc * np);
+  AB_ALLOC(names, nc);
+  for (int i = 1; i < np; i++) x0 = fmin(x0, x[i]), x1 = fmax(x1, x[i]);
+  for (int j = 0; j < nc; j++) {
+    if (vs_mach)
+      snprintf(names[j], sizeof names[j], "alpha = %g deg", g->alpha_deg[0]);
+    else
+      snprintf(names[j], sizeof names[j], "M = %g", g->mach[j]);
     for (int c = 0; c < 3; c++) {
-      ab_plot_series *e = &se[(size_t)c * nm + j];
-      double *yc = y + ((size_t)c * nm + j) * na;
-      for (int i = 0; i < na; i++) {
-        const ab_aero_coeffs *p = &g->co[(size_t)j * na + i];
+      ab_plot_series *e = &se[(size_t)c * nc + j];
+      double *yc = y + ((size_t)c * nc + j) * np;
+      for (int i = 0; i < np; i++) {
+        const ab_aero_coeffs *p = &g->co[j * cstride + i * pstride];
         yc[i] = c == 0 ? p->cl : c == 1 ? p->cd : p->cm;
       }
       e->title = names[j];
-      e->n = na;
-      e->x = g->alpha_deg;
+      e->n = np;
+      e->x = x;
       e->y = yc;
-      e->style = na > 1 ? AB_PLOT_LINESPOINTS : AB_PLOT_POINTS;
+      e->style = np > 1 ? AB_PLOT_LINESPOINTS : AB_PLOT_POINTS;
       e->dash = 1 + j % 5; /* gnuplot's five dash types; with its eight colours no two of 40 curves alike */
     }
   }
   snprintf(ttl, sizeof ttl, "Airfoil polar: %s", title);
   {
-    const char *xl = "angle of attack alpha [deg]", *zero = "set xzeroaxis lt -1 lw 1 lc rgb '#808080'";
-    double a0 = g->alpha_deg[0], a1 = g->alpha_deg[na - 1];
+    const char *xl = vs_mach ? "Mach number M [-]" : "angle of attack alpha [deg]";
+    const char *zero = "set xzeroaxis lt -1 lw 1 lc rgb '#808080'";
     static const char *const what[3] = {"lift", "drag", "pitching moment"}, *const ylabel[3] = {
                                                                                 "lift coefficient CL [-]",
                                                                                 "drag coefficient CD [-]",
                                                                                 "pitching-moment coefficient CM [-]"};
     ab_plot pan[3];
-    for (int c = 0; c < 3; c++) pan[c] = (ab_plot){path, what[c], xl, ylabel[c], a0, a1, 0, 0, zero, nm, se + c * nm};
+    for (int c = 0; c < 3; c++) pan[c] = (ab_plot){path, what[c], xl, ylabel[c], x0, x1, 0, 0, zero, nc, se + c * nc};
     AB_TRY(ab_cli_plot_panels(ctx, path, ttl, 3, pan));
   }
 cleanup:

@@ -53,7 +53,7 @@ static const command commands[] = {
      "aeroblade polar FILE.c81 --alpha DEG --mach M [--plot FILE.png|.svg|.pdf] [--json]\n"
      "  --alpha and --mach each take one value, a range FROM:TO:N (N values, both ends included) or a list\n"
      "  X1,X2,...; a range or list gives a table of points (Mach outer, alpha inner). --plot draws CL, CD, CM\n"
-     "  against alpha, a curve per Mach.",
+     "  against alpha, a curve per Mach (against Mach when one alpha is given).",
      "look up CL, CD, CM in a C81 airfoil table (one point, or over alpha and Mach ranges)", 0},
     {"inflow", ab_cli_inflow, "aeroblade inflow MODEL --ct X [--mu X] [--cmx X --cmy X] [--alpha-disk DEG] [--json]",
      "steady inflow of the model's inflow model under given loads", 1},

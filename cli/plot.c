@@ -78,7 +78,7 @@ static void emit_panel(FILE *g, const ab_plot *p, int panel) {
     fprintf(g, "$p%dd%d << EOD\n", panel, s);
     for (int i = 0; i < se->n; i++) {
       if (isfinite(se->x[i]) && isfinite(se->y[i]))
-        fprintf(g, "%.10g %.10g\n", se->x[i], se->y[i]);
+        fprintf(g, "%.17g %.17g\n", se->x[i], se->y[i]); /* as the ranges: an end point stays inside */
       else
         fprintf(g, "\n"); /* a gap in the line */
     }

@@ -80,6 +80,12 @@ static void check_fail(const char *args, int expect_rc, const char *expect_msg) 
                 expect_msg, err_buf);
 }
 
+static int count(const char *hay, const char *needle) {
+  int n = 0;
+  for (const char *p = strstr(hay, needle); p; p = strstr(p + 1, needle)) n++;
+  return n;
+}
+
 /* Point k of a --json points array: alpha, mach, cl, cd, cm (NAN where missing) and clamped. */
 static void point_values(const cJSON *pts, int k, double v[5], int *clamped) {
   static const char *keys[5] = {"alpha", "mach", "cl", "cd", "cm"};
@@ -227,6 +233,22 @@ int main(void) {
     n = file_size("polar_sweep.svg", h);
     AB_TEST_CHECK(rc == 0 && n > 20000 && strstr(out_buf, "plot written to polar_sweep.svg"),
                   "polar --plot SVG written (exit %d, %ld bytes)", rc, n);
+    /* an SVG is text: its axes and legend can be read (three panels against alpha, a legend entry per Mach) */
+    {
+      static char svg[1 << 20];
+      slurp("polar_sweep.svg", svg, sizeof svg);
+      AB_TEST_CHECK(count(svg, "angle of attack alpha [deg]") == 3 && count(svg, "lift coefficient CL [-]") == 1 &&
+                        count(svg, "drag coefficient CD [-]") == 1 &&
+                        count(svg, "pitching-moment coefficient CM [-]") == 1 && count(svg, ">M = 0.3</tspan>") == 3 &&
+                        count(svg, ">M = 0.5</tspan>") == 3,
+                    "SVG: alpha axis on 3 panels, CL/CD/CM labels with units, legend M = 0.3 and M = 0.5 on each");
+      /* one alpha and a Mach range: against Mach instead, one curve */
+      rc = run(REF "naca0012.c81 --alpha 5 --mach 0:0.9:19 --plot polar_mach.svg");
+      slurp("polar_mach.svg", svg, sizeof svg);
+      AB_TEST_CHECK(rc == 0 && count(svg, "Mach number M [-]") == 3 && count(svg, ">alpha = 5 deg</tspan>") == 3 &&
+                        count(svg, "angle of attack") == 0,
+                    "SVG of one alpha over Mach: Mach axis on 3 panels, legend alpha = 5 deg (exit %d)", rc);
+    }
     check_fail(REF "naca0012.c81 --alpha -4:16:21 --mach 0.3 --plot polar.gif", 1,
                "expected a .png, .svg or .pdf name");
   }
