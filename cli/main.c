@@ -183,6 +183,7 @@ static int range_values(ab_ctx *ctx, const char *name, const char *s, double **v
     return -1;
   }
   for (int i = 0; i < *n; i++) (*v)[i] = from + (to - from) * i / (*n - 1);
+  (*v)[*n - 1] = to; /* exactly: 0:0.9:19 would otherwise end at 0.8999999999999999 */
   return 0;
 }
 

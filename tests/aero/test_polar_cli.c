@@ -113,7 +113,7 @@ static void check_sweep(const char *file, double from, double to, int na, int nm
   int n_bad = 0, n_clamped = 0;
   for (int j = 0; cJSON_IsArray(pts) && j < nm; j++) {
     for (int i = 0; i < na && j * na + i < cJSON_GetArraySize(pts); i++) {
-      double v[5], w[5] = {NAN, NAN, NAN, NAN, NAN}, alpha = from + (to - from) * i / (na - 1);
+      double v[5], w[5] = {NAN, NAN, NAN, NAN, NAN}, alpha = i == na - 1 ? to : from + (to - from) * i / (na - 1);
       int cv, cw = -2;
       point_values(pts, j * na + i, v, &cv);
       snprintf(args, sizeof args, "%s%s --alpha %.17g --mach %.17g --json", REF, file, alpha, mach[j]);
@@ -202,6 +202,22 @@ int main(void) {
     AB_TEST_CHECK(rc == 0 && cv == 0 && v[0] == 4 && v[1] == 0.3 && v[2] == 0.44,
                   "a list of two alphas at one Mach gives points (second: alpha 4, CL .44)");
     cJSON_Delete(o);
+  }
+  /* a range ends at TO exactly (0.9 * 18 / 18 is 0.8999999999999999): the last point is the lookup at Mach 0.9 */
+  rc = run(REF "naca0012.c81 --alpha 5 --mach 0:0.9:19 --json");
+  {
+    cJSON *o = cJSON_Parse(out_buf), *pts = cJSON_GetObjectItem(o, "points");
+    double v[5] = {NAN, NAN, NAN, NAN, NAN}, w = NAN;
+    int cv = -1;
+    if (cJSON_GetArraySize(pts) == 19) point_values(pts, 18, v, &cv);
+    cJSON_Delete(o);
+    if (run(REF "naca0012.c81 --alpha 5 --mach 0.9 --json") == 0) {
+      o = cJSON_Parse(out_buf);
+      w = cJSON_GetNumberValue(cJSON_GetObjectItem(o, "cl"));
+      cJSON_Delete(o);
+    }
+    AB_TEST_CHECK(rc == 0 && v[1] == 0.9 && v[2] == w,
+                  "--mach 0:0.9:19 ends at Mach 0.9 exactly (%.17g), CL %.17g = %.17g", v[1], v[2], w);
   }
   check_fail(REF "naca0012.c81 --alpha 0:10 --mach 0.3", 1,
              "aeroblade: error: --alpha expects FROM:TO:N (e.g. -4:16:21), got \"0:10\"");
