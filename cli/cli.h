@@ -41,6 +41,8 @@ int ab_cli_opt_int(ab_ctx *ctx, ab_cli_args *a, const char *name, int *val);
  * *n values, the caller frees it; *multi = 1 for a range or a list, 0 for a single X), -1 invalid (error recorded). */
 #define AB_CLI_MAX_VALUES 100000
 int ab_cli_opt_values(ab_ctx *ctx, ab_cli_args *a, const char *name, double **v, int *n, int *multi);
+/* The same on the text s of option --name (NULL: "needs a value"): 0, or -1 with the error recorded. */
+int ab_cli_parse_values(ab_ctx *ctx, const char *name, const char *s, double **v, int *n, int *multi);
 /* i-th positional argument (0-based), NULL if absent. */
 const char *ab_cli_positional(ab_cli_args *a, int i);
 /* After all lookups: record an error for every argument not consumed (unknown option). Returns 0 if none. */

@@ -16,23 +16,19 @@
 #include "input/ab_input.h"
 #include "modal/ab_modal.h"
 
-/* "FROM:TO:N" -> n values (rad/s when scale = AB_RPM for rpm input). */
+/* "FROM:TO:N" -> n values, FROM >= 0 (rad/s when scale = AB_RPM for rpm input). */
 static int parse_range(ab_ctx *ctx, const char *opt, const char *s, double scale, double **out, int *n) {
-  double a, b;
-  int k;
-  char tail;
-  if (!s || sscanf(s, "%lf:%lf:%d%c", &a, &b, &k, &tail) != 3) {
-    AB_ERR(ctx, AB_E_USAGE, "--%s expects FROM:TO:N (e.g. 0:500:51), got \"%s\"", opt, s ? s : "");
+  int multi;
+  if (s && !strchr(s, ':')) {
+    AB_ERR(ctx, AB_E_USAGE, "--%s expects FROM:TO:N (e.g. 0:500:51), got \"%s\"", opt, s);
     return -1;
   }
-  if (!(a >= 0) || !(b > a) || k < 2 || k > 100000) {
-    AB_ERR(ctx, AB_E_USAGE, "--%s %s: need 0 <= FROM < TO and 2 <= N <= 100000", opt, s);
+  if (ab_cli_parse_values(ctx, opt, s, out, n, &multi)) return -1;
+  if (!((*out)[0] >= 0)) {
+    AB_ERR(ctx, AB_E_USAGE, "--%s %s: need 0 <= FROM < TO and 2 <= N <= %d", opt, s, AB_CLI_MAX_VALUES);
     return -1;
   }
-  *out = malloc((size_t)k * sizeof **out);
-  if (!*out) return -1;
-  for (int i = 0; i < k; i++) (*out)[i] = scale * (a + (b - a) * i / (k - 1));
-  *n = k;
+  for (int i = 0; i < *n; i++) (*out)[i] *= scale;
   return 0;
 }
 

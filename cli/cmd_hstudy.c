@@ -18,38 +18,16 @@
 #include "input/ab_input.h"
 #include "modal/ab_modal.h"
 
-static int parse_list(ab_ctx *ctx, const char *s, double **out, int *n) {
-  int cap = 8, k = 0;
-  const char *p = s;
-  double *v = malloc((size_t)cap * sizeof *v);
-  if (!v) return -1;
-  while (p && *p) {
-    char *end;
-    double x = strtod(p, &end);
-    if (end == p || !(x > 0) || !isfinite(x) || (*end != ',' && *end != '\0')) {
-      AB_ERR(ctx, AB_E_USAGE, "--H expects a comma-separated list of positive numbers (e.g. 0.5,0.75,1,1.5,2), got \"%s\"", s);
-      free(v);
-      return -1;
+/* --H LIST (or a range FROM:TO:N) of stiffness factors > 0. */
+static int parse_H(ab_ctx *ctx, ab_cli_args *a, double **H, int *nH) {
+  int multi, r = ab_cli_opt_values(ctx, a, "H", H, nH, &multi);
+  if (r == 0) AB_ERR(ctx, AB_E_USAGE, "hstudy needs --H LIST (e.g. --H 0.5,0.75,1,1.5,2)");
+  for (int i = 0; r > 0 && i < *nH; i++)
+    if (!((*H)[i] > 0)) {
+      AB_ERR(ctx, AB_E_USAGE, "--H expects stiffness factors > 0 (e.g. 0.5,0.75,1,1.5,2), got %g", (*H)[i]);
+      r = -1;
     }
-    if (k == cap) {
-      double *nv = realloc(v, (size_t)(cap *= 2) * sizeof *v);
-      if (!nv) {
-        free(v);
-        return -1;
-      }
-      v = nv;
-    }
-    v[k++] = x;
-    p = *end ? end + 1 : end;
-  }
-  if (k == 0) {
-    AB_ERR(ctx, AB_E_USAGE, "--H needs at least one value");
-    free(v);
-    return -1;
-  }
-  *out = v;
-  *n = k;
-  return 0;
+  return r > 0 ? 0 : -1;
 }
 
 static int factor_opt(ab_ctx *ctx, ab_cli_args *a, const char *name, double *f) {
@@ -132,7 +110,7 @@ cleanup:
 
 int ab_cli_hstudy(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
   ab_status st = AB_OK;
-  const char *path, *hs = NULL, *plot = NULL;
+  const char *path, *plot = NULL;
   ab_input_model *model = NULL;
   ab_beam *beam = NULL;
   ab_modal_sweep *sw = NULL;
@@ -150,11 +128,7 @@ int ab_cli_hstudy(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
   }
   AB_TRY(ab_input_model_read(ctx, path, &model));
   if (model->reduction.modes > 0) n_modes = model->reduction.modes;
-  if (!ab_cli_opt_str(a, "H", &hs) || !hs) {
-    AB_ERR(ctx, AB_E_USAGE, "hstudy needs --H LIST (e.g. --H 0.5,0.75,1,1.5,2)");
-    goto cleanup;
-  }
-  if (parse_list(ctx, hs, &H, &nH)) goto cleanup;
+  if (parse_H(ctx, a, &H, &nH)) goto cleanup;
   if (ab_cli_struct_opts_parse(ctx, a, model, &so)) goto cleanup;
   if (factor_opt(ctx, a, "H-flap", &model->structure.f_flap) || factor_opt(ctx, a, "H-lag", &model->structure.f_lag) ||
       factor_opt(ctx, a, "H-torsion", &model->structure.f_torsion) ||

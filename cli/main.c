@@ -36,8 +36,9 @@ static const command commands[] = {
      "                    [--plot FILE.png|.svg|.pdf] [--per-rev] [--json]",
      "fan (Campbell) diagram: frequencies over a rotor-speed sweep, MAC-tracked branches, per-rev crossings", 0},
     {"hstudy", ab_cli_hstudy,
-     "aeroblade hstudy MODEL --H 0.5,0.75,1,1.5,2 [--rpm X] [--modes N] [--H-flap X] [--H-lag X] [--H-torsion X]\n"
-     "                       [--H-axial X] [--mass-factor X] [--response [--revs N]] [--plot FILE] [--json]",
+     "aeroblade hstudy MODEL --H 0.5,0.75,1,1.5,2|FROM:TO:N [--rpm X] [--modes N] [--H-flap X] [--H-lag X]\n"
+     "                       [--H-torsion X] [--H-axial X] [--mass-factor X] [--response [--revs N]] [--plot FILE]\n"
+     "                       [--json]",
      "stiffness-factor study: frequencies versus H (H scales structural stiffness only)", 0},
     {"simulate", ab_cli_simulate,
      "aeroblade simulate MODEL [--revs N] [--dpsi DEG] [--collective DEG] [--mu X] [--modes N] [--history FILE.csv]\n"
@@ -169,7 +170,7 @@ static int range_values(ab_ctx *ctx, const char *name, const char *s, double **v
   const char *p;
   if (!finite_number(s, ":", &from, &p) || *p != ':' || !finite_number(p + 1, ":", &to, &p) || *p != ':' ||
       !finite_number(p + 1, "", &k, &p)) {
-    AB_ERR(ctx, AB_E_USAGE, "--%s expects FROM:TO:N (e.g. -4:16:21), got \"%s\"", name, s);
+    AB_ERR(ctx, AB_E_USAGE, "--%s expects FROM:TO:N (e.g. 0:10:11), got \"%s\"", name, s);
     return -1;
   }
   if (!(to > from) || k != floor(k) || k < 2 || k > AB_CLI_MAX_VALUES) {
@@ -215,19 +216,25 @@ static int list_values(ab_ctx *ctx, const char *name, const char *s, double **v,
   return 0;
 }
 
+int ab_cli_parse_values(ab_ctx *ctx, const char *name, const char *s, double **v, int *n, int *multi) {
+  *v = NULL;
+  *n = 0;
+  *multi = 0;
+  if (!s) {
+    AB_ERR(ctx, AB_E_USAGE, "--%s needs a value", name);
+    return -1;
+  }
+  *multi = strchr(s, ':') || strchr(s, ',');
+  return (strchr(s, ':') ? range_values : list_values)(ctx, name, s, v, n);
+}
+
 int ab_cli_opt_values(ab_ctx *ctx, ab_cli_args *a, const char *name, double **v, int *n, int *multi) {
   const char *s = NULL;
   *v = NULL;
   *n = 0;
   *multi = 0;
   if (!ab_cli_opt_str(a, name, &s)) return 0;
-  if (!s) {
-    AB_ERR(ctx, AB_E_USAGE, "--%s needs a value", name);
-    return -1;
-  }
-  *multi = strchr(s, ':') || strchr(s, ',');
-  if ((strchr(s, ':') ? range_values : list_values)(ctx, name, s, v, n)) return -1;
-  return 1;
+  return ab_cli_parse_values(ctx, name, s, v, n, multi) ? -1 : 1;
 }
 
 int ab_cli_opt_int(ab_ctx *ctx, ab_cli_args *a, const char *name, int *val) {

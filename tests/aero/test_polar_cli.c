@@ -220,7 +220,7 @@ int main(void) {
                   "--mach 0:0.9:19 ends at Mach 0.9 exactly (%.17g), CL %.17g = %.17g", v[1], v[2], w);
   }
   check_fail(REF "naca0012.c81 --alpha 0:10 --mach 0.3", 1,
-             "aeroblade: error: --alpha expects FROM:TO:N (e.g. -4:16:21), got \"0:10\"");
+             "aeroblade: error: --alpha expects FROM:TO:N (e.g. 0:10:11), got \"0:10\"");
   check_fail(REF "naca0012.c81 --alpha 10:0:5 --mach 0.3", 1,
              "aeroblade: error: --alpha 10:0:5: need FROM < TO and a whole N with 2 <= N <= 100000");
   check_fail(REF "naca0012.c81 --alpha 0:10:2.5 --mach 0.3", 1, "need FROM < TO and a whole N");

@@ -102,6 +102,10 @@ rc, out, err = run("fan", beam, "--omega", "0:12:7", "--plot", os.path.join(A.wo
 check(rc == 1 and ".png, .svg or .pdf" in err, "unknown plot extension refused")
 rc, out, err = run("fan", beam, "--rpm", "0:100")
 check(rc == 1 and "FROM:TO:N" in err, "bad range refused")
+for rng, msg in [("100", 'expects FROM:TO:N (e.g. 0:500:51), got "100"'), ("-10:100:5", "need 0 <= FROM < TO"),
+                 ("100:0:5", "need FROM < TO"), ("0:100:1", "2 <= N <= 100000")]:
+    rc, out, err = run("fan", beam, "--rpm", rng)
+    check(rc == 1 and msg in err and out == "", "fan --rpm %s refused with '%s' (got %d: %s)" % (rng, msg, rc, err.strip()))
 
 # --- H study: sqrt(H) scaling when not rotating ------------------------------------------------------------
 Hs = [0.5, 0.75, 1.0, 1.5, 2.0]
@@ -141,6 +145,14 @@ if rc == 0 and rc2 == 0:
     check(j["max_residual"] < 1e-4, "rotating H-study residuals <= 1e-4 (max %.2e)" % j["max_residual"])
 else:
     check(False, "hstudy/modes for the scaled comparison ran")
+# --H also takes a range FROM:TO:N (cli.h ab_cli_opt_values): 0.5:2:4 is the list 0.5,1,1.5,2, point for point
+rc, out, err = run("hstudy", beam, "--H", "0.5:2:4", "--rpm", "0", "--modes", "4", "--json")
+rc2, out2, err2 = run("hstudy", beam, "--H", "0.5,1,1.5,2", "--rpm", "0", "--modes", "4", "--json")
+check(rc == 0 and rc2 == 0 and [c["H"] for c in json.loads(out)["cases"]] == [0.5, 1.0, 1.5, 2.0] and
+      [[m["omega"] for m in c["modes"]] for c in json.loads(out)["cases"]] ==
+      [[m["omega"] for m in c["modes"]] for c in json.loads(out2)["cases"]], "hstudy --H 0.5:2:4 = --H 0.5,1,1.5,2")
+rc, out, err = run("hstudy", beam, "--H", "0.5,0,1")
+check(rc == 1 and "--H expects stiffness factors > 0 (e.g. 0.5,0.75,1,1.5,2), got 0" in err, "hstudy --H with a zero refused")
 hp = os.path.join(A.work, "hstudy.png")
 rc, out, err = run("hstudy", os.path.join(A.examples, "bo105.yaml"), "--H", "0.5,0.75,1,1.5,2", "--plot", hp)
 check(rc == 0 and png_ok(hp), "hstudy PNG written")
