@@ -36,10 +36,20 @@ int ab_cli_flag(ab_cli_args *a, const char *name);
 /* Numeric options: 0 absent, 1 present and valid, -1 present but invalid (error recorded in ctx). */
 int ab_cli_opt_double(ab_ctx *ctx, ab_cli_args *a, const char *name, double *val);
 int ab_cli_opt_int(ab_ctx *ctx, ab_cli_args *a, const char *name, int *val);
+/* Numeric option with one or several values: X, a range FROM:TO:N (N evenly spaced values, both ends included,
+ * FROM < TO) or a list X1,X2,... (at most AB_CLI_MAX_VALUES values). 0 absent, 1 present and valid (*v malloc'ed with
+ * *n values, the caller frees it; *multi = 1 for a range or a list, 0 for a single X), -1 invalid (error recorded). */
+#define AB_CLI_MAX_VALUES 100000
+int ab_cli_opt_values(ab_ctx *ctx, ab_cli_args *a, const char *name, double **v, int *n, int *multi);
+/* The same on the text s of option --name (NULL: "needs a value"): 0, or -1 with the error recorded. */
+int ab_cli_parse_values(ab_ctx *ctx, const char *name, const char *s, double **v, int *n, int *multi);
 /* i-th positional argument (0-based), NULL if absent. */
 const char *ab_cli_positional(ab_cli_args *a, int i);
 /* After all lookups: record an error for every argument not consumed (unknown option). Returns 0 if none. */
 int ab_cli_unused(ab_ctx *ctx, ab_cli_args *a);
+/* mkdir -p: create dir and any missing parents (an existing directory is fine). AB_E_IO with
+ * "<what>: cannot create directory DIR: <reason>" when a part exists as a file or cannot be made. */
+ab_status ab_cli_mkdir_p(ab_ctx *ctx, const char *what, const char *dir);
 /* Join --out DIR and a file name into buf. */
 const char *ab_cli_out_path(const ab_cli_common *c, const char *name, char *buf, size_t n);
 

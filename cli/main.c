@@ -10,6 +10,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cjson/cJSON.h>
@@ -21,6 +22,7 @@ typedef struct command {
   ab_cli_command_fn fn;
   const char *usage;
   const char *summary;
+  int no_files; /* writes no files: --out DIR is not created for it */
 } command;
 
 static const command commands[] = {
@@ -28,30 +30,38 @@ static const command commands[] = {
      "aeroblade modes MODEL [--rpm X | --omega X] [--modes N] [--element timoshenko|flt] [--elements N] [--H X]\n"
      "                      [--coriolis] [--shapes FILE.csv] [--plot FILE.png|.svg|.pdf] [--dump-matrices DIR]\n"
      "                      [--method arpack|dense] [--json]",
-     "rotating natural frequencies and mode shapes"},
+     "rotating natural frequencies and mode shapes", 0},
     {"fan", ab_cli_fan,
      "aeroblade fan MODEL --rpm FROM:TO:N [--modes N] [--element timoshenko|flt] [--elements N] [--H X]\n"
      "                    [--plot FILE.png|.svg|.pdf] [--per-rev] [--json]",
-     "fan (Campbell) diagram: frequencies over a rotor-speed sweep, MAC-tracked branches, per-rev crossings"},
+     "fan (Campbell) diagram: frequencies over a rotor-speed sweep, MAC-tracked branches, per-rev crossings", 0},
     {"hstudy", ab_cli_hstudy,
-     "aeroblade hstudy MODEL --H 0.5,0.75,1,1.5,2 [--rpm X] [--modes N] [--H-flap X] [--H-lag X] [--H-torsion X]\n"
-     "                       [--H-axial X] [--mass-factor X] [--response [--revs N]] [--plot FILE] [--json]",
-     "stiffness-factor study: frequencies versus H (H scales structural stiffness only)"},
+     "aeroblade hstudy MODEL --H 0.5,0.75,1,1.5,2|FROM:TO:N [--rpm X] [--modes N] [--H-flap X] [--H-lag X]\n"
+     "                       [--H-torsion X] [--H-axial X] [--mass-factor X] [--response [--revs N]] [--plot FILE]\n"
+     "                       [--json]",
+     "stiffness-factor study: frequencies versus H (H scales structural stiffness only)", 0},
     {"simulate", ab_cli_simulate,
      "aeroblade simulate MODEL [--revs N] [--dpsi DEG] [--collective DEG] [--mu X] [--modes N] [--history FILE.csv]\n"
      "                         [--integrator etd|etdrk4|rk4|abm4|auto] [--json]",
-     "time simulation of the modal-reduced aeroelastic rotor (history CSV, real-time factor)"},
-    {"trim", ab_cli_trim, "aeroblade trim MODEL --ct X [--mu X] [--modes N] [--integrator etd|etdrk4|rk4|abm4|auto] [--json]",
-     "trim the aeroelastic rotor: hover collective, or wind-tunnel trim (zero 1/rev flapping) in forward flight"},
+     "time simulation of the modal-reduced aeroelastic rotor (history CSV, real-time factor)", 0},
+    {"trim", ab_cli_trim,
+     "aeroblade trim MODEL --ct X [--mu X] [--modes N] [--integrator etd|etdrk4|rk4|abm4|auto] [--json]\n"
+     "  --ct: thrust coefficient CT = T / (rho pi R^2 (Omega R)^2), 0 < X <= 0.1 (real rotors: 0.002-0.02)",
+     "trim the aeroelastic rotor: hover collective, or wind-tunnel trim (zero 1/rev flapping) in forward flight", 1},
     {"check", ab_cli_check, "aeroblade check MODEL [--rpm X | --omega X] [--json]",
-     "validate a model and summarise it (mass, moments, Lock number, solidity, root centrifugal force)"},
-    {"polar", ab_cli_polar, "aeroblade polar FILE.c81 --alpha DEG --mach M [--json]",
-     "look up CL, CD, CM in a C81 airfoil table"},
+     "validate a model and summarise it (mass, moments, Lock number, solidity, root centrifugal force)", 0},
+    {"polar", ab_cli_polar,
+     "aeroblade polar FILE.c81 --alpha DEG --mach M [--plot FILE.png|.svg|.pdf] [--json]\n"
+     "  --alpha and --mach each take one value, a range FROM:TO:N (N values, both ends included) or a list\n"
+     "  X1,X2,...; a range or list gives a table of points (Mach outer, alpha inner). --plot draws CL, CD, CM\n"
+     "  against alpha, a curve per Mach (against Mach when one alpha is given).",
+     "look up CL, CD, CM in a C81 airfoil table (one point, or over alpha and Mach ranges)", 0},
     {"inflow", ab_cli_inflow, "aeroblade inflow MODEL --ct X [--mu X] [--cmx X --cmy X] [--alpha-disk DEG] [--json]",
-     "steady inflow of the model's inflow model under given loads"},
-    {"convert", ab_cli_convert, "aeroblade convert FILE.bmi -o DIR", "write the aeroblade model (YAML + CSV) of a BModes input"},
+     "steady inflow of the model's inflow model under given loads", 1},
+    {"convert", ab_cli_convert, "aeroblade convert FILE.bmi -o DIR",
+     "write the aeroblade model (YAML + CSV) of a BModes input", 0},
     {"export", ab_cli_export, "aeroblade export MODEL --format mat|json -o FILE [--modes N] [--json]",
-     "export the reduced blade for a flight model (MAT v5 or JSON, spec/export-format.md)"},
+     "export the reduced blade for a flight model (MAT v5 or JSON, spec/export-format.md)", 0},
 };
 #define N_COMMANDS ((int)(sizeof commands / sizeof commands[0]))
 
@@ -64,7 +74,7 @@ static void usage(FILE *f) {
   fprintf(f,
           "\ncommon options:\n"
           "  --json              one JSON object on stdout (schemas: spec/cli.md)\n"
-          "  --out DIR           directory for output files (CSV, plots, exports)\n"
+          "  --out DIR           directory for output files (CSV, plots, exports); created if missing\n"
           "  --dump-matrices DIR write the constrained global matrices (Matrix Market)\n"
           "  --quiet             no progress on stderr\n"
           "  --help              this text, or a command's options: aeroblade <command> --help\n"
@@ -128,23 +138,103 @@ int ab_cli_flag(ab_cli_args *a, const char *name) {
   return 0;
 }
 
-int ab_cli_opt_double(ab_ctx *ctx, ab_cli_args *a, const char *name, double *val) {
-  const char *s = NULL;
+/* A finite number at s ending at the end or at one of the characters of `stops`: 1 with *v and *next (the stop). */
+static int finite_number(const char *s, const char *stops, double *v, const char **next) {
   char *end;
+  errno = 0;
+  *v = strtod(s, &end);
+  if (end == s || errno == ERANGE || !isfinite(*v) || (*end != '\0' && !strchr(stops, *end))) return 0;
+  *next = end;
+  return 1;
+}
+
+int ab_cli_opt_double(ab_ctx *ctx, ab_cli_args *a, const char *name, double *val) {
+  const char *s = NULL, *end;
   double v;
   if (!ab_cli_opt_str(a, name, &s)) return 0;
   if (!s) {
     AB_ERR(ctx, AB_E_USAGE, "--%s needs a value", name);
     return -1;
   }
-  errno = 0;
-  v = strtod(s, &end);
-  if (end == s || *end != '\0' || errno == ERANGE || !isfinite(v)) {
+  if (!finite_number(s, "", &v, &end)) {
     AB_ERR(ctx, AB_E_USAGE, "--%s expects a number, got \"%s\"", name, s);
     return -1;
   }
   *val = v;
   return 1;
+}
+
+/* FROM:TO:N into v[N] (ends included); 0, or -1 with the error recorded. */
+static int range_values(ab_ctx *ctx, const char *name, const char *s, double **v, int *n) {
+  double from, to, k;
+  const char *p;
+  if (!finite_number(s, ":", &from, &p) || *p != ':' || !finite_number(p + 1, ":", &to, &p) || *p != ':' ||
+      !finite_number(p + 1, "", &k, &p)) {
+    AB_ERR(ctx, AB_E_USAGE, "--%s expects FROM:TO:N (e.g. 0:10:11), got \"%s\"", name, s);
+    return -1;
+  }
+  if (!(to > from) || k != floor(k) || k < 2 || k > AB_CLI_MAX_VALUES) {
+    AB_ERR(ctx, AB_E_USAGE, "--%s %s: need FROM < TO and a whole N with 2 <= N <= %d", name, s, AB_CLI_MAX_VALUES);
+    return -1;
+  }
+  *n = (int)k;
+  *v = malloc((size_t)*n * sizeof **v);
+  if (!*v) {
+    AB_ERR(ctx, AB_E_NOMEM, "--%s: out of memory for %d values", name, *n);
+    return -1;
+  }
+  for (int i = 0; i < *n; i++) (*v)[i] = from + (to - from) * i / (*n - 1);
+  (*v)[*n - 1] = to; /* exactly: 0:0.9:19 would otherwise end at 0.8999999999999999 */
+  return 0;
+}
+
+/* X or X1,X2,... into v[n]; 0, or -1 with the error recorded. */
+static int list_values(ab_ctx *ctx, const char *name, const char *s, double **v, int *n) {
+  int k = 1;
+  const char *p = s;
+  for (const char *q = s; *q; q++) k += *q == ',';
+  if (k > AB_CLI_MAX_VALUES) {
+    AB_ERR(ctx, AB_E_USAGE, "--%s: at most %d values, got %d", name, AB_CLI_MAX_VALUES, k);
+    return -1;
+  }
+  *v = malloc((size_t)k * sizeof **v);
+  if (!*v) {
+    AB_ERR(ctx, AB_E_NOMEM, "--%s: out of memory for %d values", name, k);
+    return -1;
+  }
+  for (*n = 0; *n < k; p++) {
+    if (!finite_number(p, ",", &(*v)[(*n)++], &p)) {
+      if (k == 1)
+        AB_ERR(ctx, AB_E_USAGE, "--%s expects a number, got \"%s\"", name, s);
+      else
+        AB_ERR(ctx, AB_E_USAGE, "--%s expects a comma-separated list of numbers, got \"%s\"", name, s);
+      free(*v);
+      *v = NULL;
+      return -1;
+    }
+  }
+  return 0;
+}
+
+int ab_cli_parse_values(ab_ctx *ctx, const char *name, const char *s, double **v, int *n, int *multi) {
+  *v = NULL;
+  *n = 0;
+  *multi = 0;
+  if (!s) {
+    AB_ERR(ctx, AB_E_USAGE, "--%s needs a value", name);
+    return -1;
+  }
+  *multi = strchr(s, ':') || strchr(s, ',');
+  return (strchr(s, ':') ? range_values : list_values)(ctx, name, s, v, n);
+}
+
+int ab_cli_opt_values(ab_ctx *ctx, ab_cli_args *a, const char *name, double **v, int *n, int *multi) {
+  const char *s = NULL;
+  *v = NULL;
+  *n = 0;
+  *multi = 0;
+  if (!ab_cli_opt_str(a, name, &s)) return 0;
+  return ab_cli_parse_values(ctx, name, s, v, n, multi) ? -1 : 1;
 }
 
 int ab_cli_opt_int(ab_ctx *ctx, ab_cli_args *a, const char *name, int *val) {
@@ -200,6 +290,30 @@ const char *ab_cli_out_path(const ab_cli_common *c, const char *name, char *buf,
   return buf;
 }
 
+ab_status ab_cli_mkdir_p(ab_ctx *ctx, const char *what, const char *dir) {
+  struct stat sb;
+  char *p;
+  int err = 0;
+  if (!dir[0]) return AB_ERR(ctx, AB_E_USAGE, "%s: empty directory name", what);
+  if (!(p = ab_strdup(ctx, dir))) return AB_E_NOMEM; /* recorded by ab_malloc */
+  /* each parent in turn, then the directory itself */
+  for (char *q = p + 1;; q++) {
+    char keep = *q;
+    if (keep != '/' && keep != '\0') continue;
+    if (q[-1] != '/') { /* not a doubled or trailing slash */
+      *q = '\0';
+      if (mkdir(p, 0777) != 0 && errno != EEXIST) err = errno;
+      *q = keep;
+    }
+    if (err || !keep) break;
+  }
+  ab_free(p);
+  if (!err && stat(dir, &sb) != 0) err = errno;
+  if (!err && !S_ISDIR(sb.st_mode)) err = ENOTDIR;
+  if (err) return AB_ERR(ctx, AB_E_IO, "%s: cannot create directory %s: %s", what, dir, strerror(err));
+  return AB_OK;
+}
+
 void ab_cli_json_print(void *obj) {
   char *s = cJSON_Print((cJSON *)obj);
   if (s) {
@@ -222,7 +336,8 @@ static void print_errors(const ab_ctx *ctx) {
     ab_err_format(ab_ctx_error_get(ctx, i), buf, sizeof buf);
     fprintf(stderr, "%s\n", buf);
   }
-  if (ab_ctx_error_dropped(ctx) > 0) fprintf(stderr, "aeroblade: %d more errors not shown\n", ab_ctx_error_dropped(ctx));
+  if (ab_ctx_error_dropped(ctx) > 0)
+    fprintf(stderr, "aeroblade: %d more errors not shown\n", ab_ctx_error_dropped(ctx));
 }
 
 /* OpenBLAS starts a thread per core and spins them on every BLAS call; on a blade problem's small dense blocks
@@ -285,11 +400,15 @@ int main(int argc, char **argv) {
   }
   common.json = ab_cli_flag(&args, "json");
   common.quiet = ab_cli_flag(&args, "quiet");
-  if (ab_cli_opt_str(&args, "out", &common.out_dir) && !common.out_dir) AB_ERR(ctx, AB_E_USAGE, "--out needs a directory");
+  if (ab_cli_opt_str(&args, "out", &common.out_dir) && !common.out_dir)
+    AB_ERR(ctx, AB_E_USAGE, "--out needs a directory");
   if (ab_cli_opt_str(&args, "dump-matrices", &common.dump_dir) && !common.dump_dir)
     AB_ERR(ctx, AB_E_USAGE, "--dump-matrices needs a directory");
   common.progress = !common.quiet && isatty(fileno(stderr));
 
+  /* --out DIR: created (with its parents) for the commands that write files into it */
+  if (ab_ctx_error_count(ctx) == 0 && common.out_dir && !cmd->no_files)
+    (void)ab_cli_mkdir_p(ctx, "--out", common.out_dir);
   if (ab_ctx_error_count(ctx) == 0)
     rc = cmd->fn(ctx, &args, &common);
   else
