@@ -98,10 +98,23 @@ static void c81_eval(const ab_aero_airfoil *af, double alpha, double mach, ab_ae
   const ab_input_c81_block *b[3] = {&af->table->cl, &af->table->cd, &af->table->cm};
   double v[3], ta = 0.0, tm = 0.0;
   int clamped = 0;
-  for (int k = 0; k < 3; k++) {
-    if (k == 0 || !af->same_grid) block_locate(b[k], alpha, mach, &h->ia[k], &h->im[k], &ta, &tm, &clamped);
-    v[k] =
-        af->same_grid ? block_value(b[k], h->ia[0], h->im[0], ta, tm) : block_value(b[k], h->ia[k], h->im[k], ta, tm);
+  if (af->same_grid) {
+    /* one cell for the three coefficients: its corners' offsets once, the same bilinear form as block_value */
+    block_locate(b[0], alpha, mach, &h->ia[0], &h->im[0], &ta, &tm, &clamped);
+    const int nm = b[0]->n_mach, i = h->ia[0], j = h->im[0];
+    const int i1 = b[0]->n_alpha > 1 ? i + 1 : i, j1 = nm > 1 ? j + 1 : j;
+    const int o00 = i * nm + j, o01 = i * nm + j1, o10 = i1 * nm + j, o11 = i1 * nm + j1;
+    for (int k = 0; k < 3; k++) {
+      const double *f = b[k]->val;
+      const double f0 = (1.0 - tm) * f[o00] + tm * f[o01];
+      const double f1 = (1.0 - tm) * f[o10] + tm * f[o11];
+      v[k] = (1.0 - ta) * f0 + ta * f1;
+    }
+  } else {
+    for (int k = 0; k < 3; k++) {
+      block_locate(b[k], alpha, mach, &h->ia[k], &h->im[k], &ta, &tm, &clamped);
+      v[k] = block_value(b[k], h->ia[k], h->im[k], ta, tm);
+    }
   }
   out->cl = v[0];
   out->cd = v[1];

@@ -28,8 +28,9 @@ struct ab_coupling_rotor {
   double *etd_phi;                           /* 4 m x n: phi_k(hA) Bt, k = 1..4 */
   double *etd_W;                             /* 4 m x n: ETD-AB4 weights of g_n .. g_{n-3} */
   double *etd_F1, *etd_F2, *etd_F3, *etd_P2; /* m x n: ETDRK4 weights; (h/2) phi1(hA/2) Bt */
-  double etd_beta[4];                        /* AB4 weights (times h) of the inflow derivatives */
-  double *etd_work;                          /* ab_coupling_etd_work_size(n) */
+  double *etd_EW, *etd_V; /* m x 3m: [e^{hA} W_0 W_1 W_2 W_3]; 3m x nb: its operands (ETD-AB4 step) */
+  double etd_beta[4];     /* AB4 weights (times h) of the inflow derivatives */
+  double *etd_work;       /* ab_coupling_etd_work_size(n) */
   int *etd_ipiv;
   int etd_ok;            /* the weights are those of the current dt, Omega and H */
   double *etd_N[4], *ya; /* ETDRK4 stage forcings (nN) and the first stage state (ny) */
@@ -41,12 +42,17 @@ struct ab_coupling_rotor {
   int expl_mode;                  /* explicit integrator unstable for this kept mode (0-based), or -1 */
   double expl_per_rev, expl_dpsi; /* its frequency (per rev) and the largest stable dpsi (rad) */
   double *y, *y0, *k1, *k2, *k3, *k4, *yt, *yrev, *ytrim;
-  double *fh[4];                      /* ABM4 derivative history ring (slot 0 newest) */
-  ab_coupling_integrator integ;       /* resolved integrator */
-  int nh, hcur;                       /* valid history entries; 1 when slot 0 is the derivative at the current state */
-  double *rre;                        /* ny x (AB_COUPLING_RRE_MAX + 2) once-per-rev states for the extrapolation */
-  double *qdd;                        /* nb x n modal accelerations of the last rhs */
-  double *F;                          /* n generalised force (one blade) */
+  double *fh[4];                /* ABM4 derivative history ring (slot 0 newest) */
+  ab_coupling_integrator integ; /* resolved integrator */
+  int nh, hcur;                 /* valid history entries; 1 when slot 0 is the derivative at the current state */
+  double *rre;                  /* ny x (AB_COUPLING_RRE_MAX + 2) once-per-rev states for the extrapolation */
+  double *qdd;                  /* nb x n modal accelerations of the last rhs */
+  /* the reduced blade's station shapes packed for the products of the rhs (column-major): Pq (5 ns x n) rows 5k..
+   * = (shape_w, shape_v, shape_phi, slope_w, slope_v) of station k, Pqd (2 ns x n) rows 2k.. = (shape_w, shape_v),
+   * Pf (n x 3 ns) columns 3k.. = (shape_w, shape_v, shape_phi); kin (5 ns x nb), kind (2 ns x nb) their products with
+   * q, q'; ld (3 ns x nb) the section loads times the station width (f_z, f_y, m_x); Fall (n x nb) the generalised
+   * forces */
+  double *Pq, *Pqd, *Pf, *kin, *kind, *ld, *Fall;
   double *st_fz, *st_fy, *st_mx;      /* nb x ns section loads of the last rhs (N/m, N m/m) */
   double *st_w, *st_v;                /* nb x ns flap / lag deflection of the last rhs (m) */
   double *hubv;                       /* 6 n: mass-weighted shape integrals (hub-motion loads) */

@@ -151,6 +151,8 @@ int ab_coupling_etd_build(ab_coupling_rotor *r) {
     for (int p = 0; p < 4; p++) bj += lagrange[j][p] / (p + 1.0);
     r->etd_beta[j] = h * bj;
   }
+  memcpy(r->etd_EW, r->etd_E, mm2 * sizeof *r->etd_EW);
+  memcpy(r->etd_EW + mm2, r->etd_W, 4 * mn * sizeof *r->etd_EW);
   /* ETDRK4 (Cox & Matthews 2002, eq 26): f1 = phi1 - 3 phi2 + 4 phi3, f2 = phi2 - 2 phi3, f3 = -phi2 + 4 phi3 */
   for (size_t k = 0; k < mn; k++) {
     r->etd_F1[k] = h * (phi[0][k] - 3.0 * phi[1][k] + 4.0 * phi[2][k]);

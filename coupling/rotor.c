@@ -9,6 +9,7 @@
  * momentum equation) from the loads after every step.
  */
 #define _POSIX_C_SOURCE 200809L
+#include <cblas.h>
 #include <complex.h>
 #include <lapacke.h>
 #include <math.h>
@@ -59,6 +60,8 @@ void ab_coupling_rotor_destroy(ab_coupling_rotor **rotor) {
   ab_free(r->etd_F2);
   ab_free(r->etd_F3);
   ab_free(r->etd_P2);
+  ab_free(r->etd_EW);
+  ab_free(r->etd_V);
   ab_free(r->etd_work);
   ab_free(r->etd_ipiv);
   for (int j = 0; j < 4; j++) ab_free(r->etd_N[j]);
@@ -83,7 +86,13 @@ void ab_coupling_rotor_destroy(ab_coupling_rotor **rotor) {
   ab_free(r->rre);
   ab_free(r->ytrim);
   ab_free(r->qdd);
-  ab_free(r->F);
+  ab_free(r->Pq);
+  ab_free(r->Pqd);
+  ab_free(r->Pf);
+  ab_free(r->kin);
+  ab_free(r->kind);
+  ab_free(r->ld);
+  ab_free(r->Fall);
   ab_free(r->hint);
   ab_free(r->st_fz);
   ab_free(r->st_fy);
@@ -518,7 +527,21 @@ ab_status ab_coupling_rotor_create(ab_ctx *ctx, const ab_input_model *model, con
   AB_ALLOC(r->rre, ny * (AB_COUPLING_RRE_MAX + 2));
   AB_ALLOC(r->ytrim, ny);
   AB_ALLOC(r->qdd, (size_t)r->nb * (size_t)r->n);
-  AB_ALLOC(r->F, r->n);
+  AB_ALLOC(r->Pq, 5 * (size_t)r->ns * (size_t)r->n);
+  AB_ALLOC(r->Pqd, 2 * (size_t)r->ns * (size_t)r->n);
+  AB_ALLOC(r->Pf, 3 * (size_t)r->ns * (size_t)r->n);
+  AB_ALLOC(r->kin, 5 * nbs);
+  AB_ALLOC(r->kind, 2 * nbs);
+  AB_ALLOC(r->ld, 3 * nbs);
+  AB_ALLOC(r->Fall, (size_t)r->nb * (size_t)r->n);
+  for (int k = 0; k < r->ns; k++)
+    for (int i = 0; i < r->n; i++) {
+      const size_t ki = (size_t)k * (size_t)r->n + (size_t)i;
+      const double *src[5] = {red->shape_w, red->shape_v, red->shape_phi, red->slope_w, red->slope_v};
+      for (int c = 0; c < 5; c++) r->Pq[(size_t)(5 * k + c) + (size_t)i * 5 * (size_t)r->ns] = src[c][ki];
+      for (int c = 0; c < 2; c++) r->Pqd[(size_t)(2 * k + c) + (size_t)i * 2 * (size_t)r->ns] = src[c][ki];
+      for (int c = 0; c < 3; c++) r->Pf[(size_t)k * 3 * (size_t)r->n + (size_t)c * r->n + i] = src[c][ki];
+    }
   AB_ALLOC(r->hint, 2 * nbs);
   AB_ALLOC(r->st_fz, nbs);
   AB_ALLOC(r->st_fy, nbs);
@@ -539,6 +562,8 @@ ab_status ab_coupling_rotor_create(ab_ctx *ctx, const ab_input_model *model, con
     AB_ALLOC(r->etd_F2, mn);
     AB_ALLOC(r->etd_F3, mn);
     AB_ALLOC(r->etd_P2, mn);
+    AB_ALLOC(r->etd_EW, 3 * m * m);
+    AB_ALLOC(r->etd_V, 3 * m * (size_t)r->nb);
     AB_ALLOC(r->etd_work, ab_coupling_etd_work_size(r->n));
     AB_ALLOC(r->etd_ipiv, 6 * (size_t)r->n);
     for (int j = 0; j < 4; j++) AB_ALLOC(r->etd_N[j], (size_t)r->nN);
@@ -655,6 +680,13 @@ double ab_coupling_rotor_energy(const ab_coupling_rotor *r) {
   return E;
 }
 
+/* C (m x nb) = A X with A (m x k column-major) and X (k x nb, leading dimension ldx): the rhs's and the ETD step's
+ * small products (k the modes or the station loads) by BLAS (its run-time dispatched kernels measured 20 % fewer
+ * instructions per step than the compiler's loops of the same products). */
+static void small_nn(int m, int nb, int k, const double *A, const double *X, int ldx, double *C) {
+  cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, m, nb, k, 1.0, A, m, X, ldx, 0.0, C, m);
+}
+
 /* Induced inflow ratio at r / R = x, azimuth psi. */
 static double lambda_at(const ab_coupling_rotor *r, const double *y, double x, double psi) {
   return r->inflow ? ab_aero_inflow_eval(r->inflow, y + 2 * r->n * r->nb, x, psi) : r->opts.lambda_fixed;
@@ -686,13 +718,16 @@ ab_status ab_coupling_rhs(ab_ctx *ctx, ab_coupling_rotor *r, double psi, const d
   double T = 0.0, cmx = 0.0, cmy = 0.0;
   const double lnorm = 1.0 / (r->rho * r->Omega * r->Omega * r->R * r->R * r->R);
   if (r->inflow) ab_aero_inflow_forcing_zero(r->inflow, r->forcing);
+  /* the section kinematics of every blade in two products (w, v, phi, w', v' from q; w', v' rates from q'), the
+   * generalised forces in one (coupling_impl.h: Pq, Pqd, Pf) */
+  small_nn(5 * ns, nb, n, r->Pq, y, 2 * n, r->kin);
+  small_nn(2 * ns, nb, n, r->Pqd, y + n, 2 * n, r->kind);
   for (int b = 0; b < nb; b++) {
-    const double *q = y + (size_t)b * 2 * (size_t)n, *qd = q + n;
-    double *dq = dydt + (size_t)b * 2 * (size_t)n, *dqd = dq + n;
     const double psib = psi + 2.0 * AB_PI * b / nb;
     const double c = cos(psib), s = sin(psib);
     const double theta = r->ctrl.collective + r->ctrl.cyclic_c * c + r->ctrl.cyclic_s * s;
-    double *F = r->F;
+    const double *kin = r->kin + (size_t)b * 5 * (size_t)ns, *kind = r->kind + (size_t)b * 2 * (size_t)ns;
+    double *ld = r->ld + (size_t)b * 3 * (size_t)ns;
     if (r->cache_on) {
       r->hc[0] = 1.0;
       r->hs[0] = 0.0;
@@ -707,26 +742,15 @@ ab_status ab_coupling_rhs(ab_ctx *ctx, ab_coupling_rotor *r, double psi, const d
       const double *x = y + 2 * n * nb;
       for (int i = 0; i < r->ni; i++) r->tx[i] = x[i] * (r->xs[i] ? r->hs[r->xm[i]] : r->hc[r->xm[i]]);
     }
-    for (int i = 0; i < n; i++) F[i] = 0.0;
     for (int k = 0; k < ns; k++) {
-      const double *Sw = red->shape_w + (size_t)k * n, *Sv = red->shape_v + (size_t)k * n;
-      const double *Sp = red->shape_phi + (size_t)k * n, *Dw = red->slope_w + (size_t)k * n;
-      const double *Dv = red->slope_v + (size_t)k * n;
-      double w = 0, v = 0, ph = 0, ws = 0, vs = 0, wd = 0, vd = 0;
-      for (int i = 0; i < n; i++) {
-        w += Sw[i] * q[i];
-        v += Sv[i] * q[i];
-        ph += Sp[i] * q[i];
-        ws += Dw[i] * q[i];
-        vs += Dv[i] * q[i];
-        wd += Sw[i] * qd[i];
-        vd += Sv[i] * qd[i];
-      }
+      const double w = kin[5 * k], v = kin[5 * k + 1], ph = kin[5 * k + 2], ws = kin[5 * k + 3], vs = kin[5 * k + 4];
+      const double wd = kind[2 * k], vd = kind[2 * k + 1];
       const size_t at = (size_t)b * (size_t)ns + (size_t)k;
       r->st_w[at] = w;
       r->st_v[at] = v;
       if (!r->aero_on) {
         r->st_fz[at] = r->st_fy[at] = r->st_mx[at] = 0.0;
+        ld[3 * k] = ld[3 * k + 1] = ld[3 * k + 2] = 0.0;
         continue;
       }
       ab_aero_motion mo;
@@ -763,11 +787,21 @@ ab_status ab_coupling_rhs(ab_ctx *ctx, ab_coupling_rotor *r, double psi, const d
       } else if (r->inflow) {
         ab_aero_inflow_forcing_add(r->inflow, xr, psib, dr / r->R, L.f_z * lnorm, r->forcing);
       }
-      const double fz = dr * L.f_z, fy = dr * L.f_y, mx = dr * L.m_x;
-      for (int i = 0; i < n; i++) F[i] += Sw[i] * fz + Sv[i] * fy + Sp[i] * mx;
+      ld[3 * k] = dr * L.f_z;
+      ld[3 * k + 1] = dr * L.f_y;
+      ld[3 * k + 2] = dr * L.m_x;
     }
     if (r->cache_on)
       for (int j = 0; j < r->nforce; j++) r->forcing[j] += r->fblade[j] * r->tf[j];
+  }
+  /* generalised forces F_b = sum_k (Sw_k fz + Sv_k fy + Sp_k mx) dr for every blade */
+  small_nn(n, nb, 3 * ns, r->Pf, r->ld, 3 * ns, r->Fall);
+  for (int b = 0; b < nb; b++) {
+    const double *q = y + (size_t)b * 2 * (size_t)n, *qd = q + n;
+    double *dq = dydt + (size_t)b * 2 * (size_t)n, *dqd = dq + n;
+    double *F = r->Fall + (size_t)b * (size_t)n;
+    const double psib = psi + 2.0 * AB_PI * b / nb;
+    const double c = cos(psib), s = sin(psib);
     if (r->has_hub) {
       /* inertial loads of the prescribed hub motion on the rigid blade (coupling/README.md) */
       const double *Au = r->hubv, *Av = Au + n, *Aw = Av + n, *Bu = Aw + n, *Bv = Bu + n, *Bw = Bv + n;
@@ -1015,11 +1049,19 @@ static ab_status step_etd(ab_ctx *ctx, ab_coupling_rotor *r) {
     r->hcur = 1;
   }
   if (ab && r->nh == 4 && r->hcur) {
-    const size_t mn = 2 * (size_t)r->n * (size_t)r->n;
-    const double *W[4] = {r->etd_W, r->etd_W + mn, r->etd_W + 2 * mn, r->etd_W + 3 * mn};
-    const double one[4] = {1.0, 1.0, 1.0, 1.0};
-    const double *Nk[4] = {r->fh[0], r->fh[1], r->fh[2], r->fh[3]};
-    etd_combine(r, r->etd_E, y, 4, W, one, Nk, r->etd_beta, yt);
+    /* per blade z+ = [E W0 W1 W2 W3] [z; g_n; g_n-1; g_n-2; g_n-3]: one product for all blades */
+    const int n = r->n, m = 2 * n, nq = n * r->nb;
+    for (int b = 0; b < r->nb; b++) {
+      double *v = r->etd_V + (size_t)b * 6 * (size_t)n;
+      memcpy(v, y + (size_t)b * m, (size_t)m * sizeof *v);
+      for (int j = 0; j < 4; j++) memcpy(v + m + j * n, r->fh[j] + (size_t)b * n, (size_t)n * sizeof *v);
+    }
+    small_nn(m, r->nb, 6 * n, r->etd_EW, r->etd_V, 6 * n, yt);
+    for (int i = 0; i < r->ni; i++) {
+      double x = y[2 * nq + i];
+      for (int k = 0; k < 4; k++) x += r->etd_beta[k] * r->fh[k][nq + i];
+      yt[2 * nq + i] = x;
+    }
     AB_TRY(check_state(ctx, r, yt));
     if (r->inflow_uniform) {
       /* the algebraic inflow from the loads at the new blade state, then the evaluation there with it */
