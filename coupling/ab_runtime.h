@@ -37,14 +37,14 @@
  * allocates: set_*, step and get work in the rotor's workspaces.
  * Per frame (coupling/README.md for the figures): set_* of sampled inputs keep the ABM4 history (input_history
  * KEEP, as `aeroblade simulate`), so a simulator that sets its inputs every frame pays 2 load evaluations per
- * step; get() after step reuses the step's final evaluation at the accepted state (no evaluation). Several runtimes may live in one process (no global state; one ab_ctx per thread; the
- * loader sets libmatio's log function to a silent one, and cJSON keeps its last parse-error position in a
- * library global: load from one thread at a time, step and get from any).
- * Units: SI; angles rad in this C API (the file's deg are converted at load). Hub frame: X aft (psi = 0 over
- * the tail), Y starboard, Z up; hub loads about the rotor centre.
- * Statuses: AB_E_IO (file cannot be opened or read), AB_E_INPUT (not an export, truncated, corrupt,
- * wrong type or size of an item: the message names the file and the item), AB_E_NOMEM, AB_E_USAGE (bad
- * argument), AB_E_DIVERGED (step: the response diverged; the state stays at the last good step).
+ * step; get() after step reuses the step's final evaluation at the accepted state (no evaluation). Several runtimes may
+ * live in one process (no global state; one ab_ctx per thread; the loader sets libmatio's log function to a silent one,
+ * and cJSON keeps its last parse-error position in a library global: load from one thread at a time, step and get from
+ * any). Units: SI; angles rad in this C API (the file's deg are converted at load). Hub frame: X aft (psi = 0 over the
+ * tail), Y starboard, Z up; hub loads about the rotor centre. Statuses: AB_E_IO (file cannot be opened or read),
+ * AB_E_INPUT (not an export, truncated, corrupt, wrong type or size of an item: the message names the file and the
+ * item), AB_E_NOMEM, AB_E_USAGE (bad argument), AB_E_DIVERGED (step: the response diverged; the state stays at the last
+ * good step).
  */
 #ifndef AB_RUNTIME_H
 #define AB_RUNTIME_H
@@ -128,6 +128,12 @@ ab_status ab_coupling_runtime_reset(ab_ctx *ctx, ab_coupling_runtime *rt, double
 /* One azimuth step dpsi (time dt = dpsi / Omega) with the rotor's integrator. AB_E_DIVERGED as
  * ab_coupling_rotor_step. */
 ab_status ab_coupling_runtime_step(ab_ctx *ctx, ab_coupling_runtime *rt);
+/* Advance by the host's frame time dt (s, > 0; e.g. 1/60, 1/100, 1e-3): ceil(dt / h0) sub-steps of equal length
+ * dt / n, h0 = the export's azimuth step / Omega (h0 itself when dt is a multiple of it). A sub-step length other
+ * than the current one rebuilds the integrator's weights once (ETD: two matrix exponentials of size 2n + 4n, ~0.1 ms
+ * for 8 modes) and restarts the multistep history; the same frame time again costs nothing extra. After advance,
+ * step() takes the sub-step. AB_E_USAGE for dt <= 0; AB_E_DIVERGED as step. */
+ab_status ab_coupling_runtime_advance(ab_ctx *ctx, ab_coupling_runtime *rt, double dt);
 /* Outputs at the current state: hub_fixed[6] = hub forces (N) and moments (N m) in the hub frame about the
  * rotor centre, root loads, tip deflections, CT, CQ, inflow states (ab_coupling_output). Reuses the load
  * evaluation of the accepted state (the ABM4 step's last one, or a previous get) unless a set_* or state_set

@@ -96,6 +96,12 @@ int ab_coupling_expm(int m, double *A, double *E, double *work, int *ipiv);
 size_t ab_coupling_etd_work_size(int n);
 int ab_coupling_etd_build(ab_coupling_rotor *r);
 
+/* Time step dt (s) instead of the model's dpsi / Omega: the azimuth step becomes Omega dt, the multistep history
+ * restarts and the integrator's weights are rebuilt (no allocation; the aerodynamic part is kept). The revolution
+ * functions (rev, periodic, simulate) need a step that divides the revolution: AB_E_USAGE there otherwise.
+ * AB_E_USAGE for dt <= 0 or beyond 45 deg of azimuth. */
+ab_status ab_coupling_rotor_set_step(ab_ctx *ctx, ab_coupling_rotor *r, double dt);
+
 /* Forget the multistep history and the evaluation cache (after a change of state; ab_coupling_rotor_restart). */
 void ab_coupling_rotor_history_reset(ab_coupling_rotor *r);
 /* dy/dt at blade-0 azimuth psi (rad) and state y (stores the section loads of this evaluation). */

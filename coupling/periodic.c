@@ -105,6 +105,10 @@ ab_status ab_coupling_rotor_rev(ab_ctx *ctx, ab_coupling_rotor *r, ab_coupling_r
   const double span = r->R - r->e;
   double hc[6] = {0}, hs[6] = {0};
   memset(rev, 0, sizeof *rev);
+  AB_CHECK(fabs(N * r->dpsi - 2.0 * AB_PI) <= 1e-9, AB_E_USAGE,
+           "one-revolution averages need a step that divides the revolution; the step is %.6g deg (set by a host frame "
+           "time): restore the model's step first",
+           r->dpsi / AB_DEG);
   for (int s = 0; s < N; s++) {
     AB_TRY(ab_coupling_rotor_get(ctx, r, &o));
     const double c = cos(o.psi), sn = sin(o.psi), beta = o.tip_w[0] / span;

@@ -411,12 +411,12 @@ cleanup:
 }
 
 /* Integrator and its set-up for the current Omega, H and step: the ETD weights, or the explicit stability check. */
-static ab_status integrator_setup(ab_ctx *ctx, ab_coupling_rotor *r) {
+static ab_status step_setup(ab_ctx *ctx, ab_coupling_rotor *r, int new_point) {
   ab_status st = AB_OK;
   r->integ = r->opts.integrator == AB_COUPLING_AUTO ? AB_COUPLING_ETD : r->opts.integrator;
   if (r->integ == AB_COUPLING_ETD || r->integ == AB_COUPLING_ETDRK4) {
     r->expl_mode = -1;
-    AB_TRY(aero_jacobian(ctx, r));
+    if (new_point) AB_TRY(aero_jacobian(ctx, r));
     AB_CHECK(ab_coupling_etd_build(r) == 0, AB_E_NUMERIC,
              "the matrix exponential of the modal system failed (non-finite modal matrices at Omega = %g rad/s?)",
              r->Omega);
@@ -425,6 +425,22 @@ static ab_status integrator_setup(ab_ctx *ctx, ab_coupling_rotor *r) {
     explicit_check(r);
     AB_TRY(integrator_status(ctx, r));
   }
+cleanup:
+  return st;
+}
+
+static ab_status integrator_setup(ab_ctx *ctx, ab_coupling_rotor *r) { return step_setup(ctx, r, 1); }
+
+ab_status ab_coupling_rotor_set_step(ab_ctx *ctx, ab_coupling_rotor *r, double dt) {
+  ab_status st = AB_OK;
+  AB_CHECK(r && isfinite(dt) && dt > 0.0 && r->Omega * dt <= AB_PI / 4.0, AB_E_USAGE,
+           "time step %g s: expected > 0 and at most 45 deg of azimuth (%g s at %g rad/s)", dt,
+           r ? AB_PI / 4.0 / r->Omega : 0.0, r ? r->Omega : 0.0);
+  if (dt == r->dt) goto cleanup;
+  r->dt = dt;
+  r->dpsi = r->Omega * dt;
+  ab_coupling_rotor_history_reset(r);
+  AB_TRY(step_setup(ctx, r, 0));
 cleanup:
   return st;
 }

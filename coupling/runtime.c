@@ -17,6 +17,7 @@ struct ab_coupling_runtime {
   ab_input_model *model;
   ab_modal_reduced *red;
   ab_coupling_rotor *rot;
+  double dpsi0; /* rad, the loaded rotor's azimuth step (the export's, adjusted to divide the revolution) */
   int n_tables;
   ab_input_c81 **tables; /* the export's airfoil tables (model->aero.tables borrows them) */
 };
@@ -257,6 +258,7 @@ ab_status ab_coupling_runtime_load(ab_ctx *ctx, const char *path, const ab_coupl
     co.integrator = o.integrator;
     co.input_history = o.input_history;
     AB_TRY(ab_coupling_rotor_create(ctx, rt->model, rt->red, &co, &rt->rot));
+    rt->dpsi0 = rt->rot->dpsi;
   }
   ab_coupling_rotor_set_flight(rt->rot, rt->model->operating.mu,
                                rt->model->operating.mu * tan(rt->model->operating.shaft_tilt));
@@ -304,6 +306,22 @@ ab_status ab_coupling_runtime_reset(ab_ctx *ctx, ab_coupling_runtime *rt, double
 }
 ab_status ab_coupling_runtime_step(ab_ctx *ctx, ab_coupling_runtime *rt) {
   return ab_coupling_rotor_step(ctx, rt->rot);
+}
+
+ab_status ab_coupling_runtime_advance(ab_ctx *ctx, ab_coupling_runtime *rt, double dt) {
+  ab_status st = AB_OK;
+  AB_CHECK(rt && isfinite(dt) && dt > 0.0, AB_E_USAGE, "advance: the frame time must be > 0 s (got %g)", dt);
+  ab_coupling_rotor *r = rt->rot;
+  const double h0 = rt->dpsi0 / r->Omega; /* the export's azimuth step at the current rotor speed */
+  /* sub-steps of equal length, none longer than the export's step (that step exactly when dt is a multiple) */
+  const double nf = ceil(dt / h0 * (1.0 - 1e-12));
+  AB_CHECK(nf <= 1e7, AB_E_USAGE, "advance: frame time %g s is %g steps of %g s; expected at most 1e7", dt, nf, h0);
+  const int ns = nf < 1.0 ? 1 : (int)nf;
+  const double h = fabs(ns * h0 - dt) <= 1e-12 * dt ? h0 : dt / ns;
+  AB_TRY(ab_coupling_rotor_set_step(ctx, r, h));
+  for (int k = 0; k < ns; k++) AB_TRY(ab_coupling_rotor_step(ctx, r));
+cleanup:
+  return st;
 }
 ab_status ab_coupling_runtime_get(ab_ctx *ctx, ab_coupling_runtime *rt, ab_coupling_output *out) {
   return ab_coupling_rotor_get(ctx, rt->rot, out);

@@ -34,18 +34,17 @@ static double clock_s(clockid_t id) {
 
 enum { C_CONST, C_SET, C_SET_REFRESH, C_SET_RESTART, C_FRAME, C_FRAME_SGS, C_GET, C_N };
 static const char *const case_name[C_N] = {"const", "set", "set_refresh", "set_restart", "frame", "frame_sgs", "get"};
-static const char *const case_what[C_N] = {
-    "constant controls: step",
-    "set_controls + set_hub every step, then step (KEEP)",
-    "set_controls + set_hub every step, then step (REFRESH)",
-    "set_controls + set_hub every step, then step (RESTART)",
-    "frame set + step + get (KEEP)",
-    "frame set + get + step (REFRESH)",
-    "get after step (cached)"};
+static const char *const case_what[C_N] = {"constant controls: step",
+                                           "set_controls + set_hub every step, then step (KEEP)",
+                                           "set_controls + set_hub every step, then step (REFRESH)",
+                                           "set_controls + set_hub every step, then step (RESTART)",
+                                           "frame set + step + get (KEEP)",
+                                           "frame set + get + step (REFRESH)",
+                                           "get after step (cached)"};
 
 /* one timed run of a case: CPU and wall seconds per step */
-static int run_case(ab_ctx *ctx, ab_coupling_runtime *rt, int c, long steps, double *cpu, double *wall,
-                    double *cpu2, double *sink) {
+static int run_case(ab_ctx *ctx, ab_coupling_runtime *rt, int c, long steps, double *cpu, double *wall, double *cpu2,
+                    double *sink) {
   ab_coupling_controls c0, cc;
   ab_coupling_hub h;
   ab_coupling_output out;
@@ -120,12 +119,14 @@ int main(int argc, char **argv) {
   for (int p = 0; p < 3; p++) {
     ab_coupling_runtime_opts ro;
     ab_coupling_runtime_opts_default(&ro);
-    ro.input_history = p == 0 ? AB_COUPLING_INPUT_KEEP : (p == 1 ? AB_COUPLING_INPUT_REFRESH : AB_COUPLING_INPUT_RESTART);
+    ro.input_history =
+        p == 0 ? AB_COUPLING_INPUT_KEEP : (p == 1 ? AB_COUPLING_INPUT_REFRESH : AB_COUPLING_INPUT_RESTART);
     if (ab_coupling_runtime_load(ctx, path, &ro, &rt[p]) != AB_OK) goto done;
   }
-  printf("runtime per step, ghm export (4 blades, 8 modes, 20 stations, peters-haquang, %s), CPU time best of 5 x %ld "
-         "steps (wall of that run):\n",
-         ab_coupling_integrator_name(ab_coupling_rotor_integrator(ab_coupling_runtime_rotor(rt[0]))), steps);
+  printf(
+      "runtime per step, ghm export (4 blades, 8 modes, 20 stations, peters-haquang, %s), CPU time best of 5 x %ld "
+      "steps (wall of that run):\n",
+      ab_coupling_integrator_name(ab_coupling_rotor_integrator(ab_coupling_runtime_rotor(rt[0]))), steps);
   double best_const = INFINITY, best_frame = INFINITY;
   for (int c = 0; c < C_N; c++) {
     if (only && strcmp(only, case_name[c]) != 0) continue;
@@ -145,10 +146,35 @@ int main(int argc, char **argv) {
     if (c == C_CONST) best_const = best;
     if (c == C_FRAME) best_frame = best;
   }
-  if (!only)
-    printf("target < 15 us per step: constant controls %s, simulator frame (set + step + get) %s  [%g]\n",
-           1e6 * best_const < 15.0 ? "met" : "NOT met", 1e6 * best_frame < 15.0 ? "met" : "NOT met",
+  if (!only) {
+    printf("targets: step <= 8 us at constant controls (%s), <= 10 us with new controls every step (%s)  [%g]\n",
+           1e6 * best_const <= 8.0 ? "met" : "NOT met", 1e6 * best_frame <= 10.0 ? "met" : "NOT met",
            sink != 0.0 ? 1.0 : 0.0);
+    /* host frames: advance(1/f) with set_controls every frame, then get */
+    const double hz[3] = {60.0, 100.0, 1000.0};
+    for (int k = 0; k < 3; k++) {
+      ab_coupling_runtime *r = rt[0];
+      ab_coupling_output o;
+      ab_coupling_controls c;
+      ab_coupling_runtime_get_controls(r, &c);
+      if (ab_coupling_runtime_reset(ctx, r, 0.0, 1) != AB_OK) goto done;
+      const long frames = (long)(steps * ab_coupling_runtime_dt(r) * hz[k]) + 1;
+      const double c0 = clock_s(CLOCK_THREAD_CPUTIME_ID);
+      for (long f = 0; f < frames; f++) {
+        c.collective += 1e-7;
+        ab_coupling_runtime_set_controls(r, &c);
+        if (ab_coupling_runtime_advance(ctx, r, 1.0 / hz[k]) != AB_OK || ab_coupling_runtime_get(ctx, r, &o) != AB_OK)
+          goto done;
+        sink += o.hub_fixed[2];
+      }
+      const double cpu = clock_s(CLOCK_THREAD_CPUTIME_ID) - c0, sim = frames / hz[k];
+      printf(
+          "  advance at %4g Hz: %ld frames (set_controls + advance + get), %.2f us per frame, %.2f us per "
+          "sub-step of %.3f ms, real-time factor %.0f\n",
+          hz[k], frames, 1e6 * cpu / frames, 1e6 * cpu / (sim / ab_coupling_runtime_dt(r)),
+          1e3 * ab_coupling_runtime_dt(r), sim / cpu);
+    }
+  }
   rc = 0;
 done:
   if (rc) {

@@ -37,6 +37,12 @@ static double max_abs6(const double *a) {
   return m;
 }
 
+static double max_abs6_diff(const double *a, const double *b) {
+  double m = 0.0;
+  for (int d = 0; d < 6; d++) m = fmax(m, fabs(a[d] - b[d]));
+  return m;
+}
+
 /* largest relative difference of two outputs over every field a simulator reads */
 static double out_diff(const ab_coupling_output *a, const ab_coupling_output *b) {
   double e = 0.0;
@@ -579,6 +585,51 @@ static void test_strace(const char *self) {
   remove("rt_strace.txt");
 }
 
+/* Host frames: advance(k h0) is k steps bit for bit; frames of 1/60, 1/100 and 1/1000 s reach t = 0.3 s on the same
+ * hub loads as 0.3 s in 4800 sub-steps of 62.5 us (the fourth-order sub-steps of <= h0 = 0.84 ms: 1e-4 of the
+ * largest hub load from the start-up transient) and at the same time to 1e-12 s. */
+static void test_advance(ab_ctx *ctx) {
+  ab_coupling_runtime *a = NULL, *b = NULL;
+  ab_coupling_output oa, ob;
+  ab_ctx_clear(ctx);
+  int ok = ab_coupling_runtime_load(ctx, EXPORT, NULL, &a) == AB_OK &&
+           ab_coupling_runtime_load(ctx, EXPORT, NULL, &b) == AB_OK;
+  AB_TEST_CHECK(ok, "two runtimes: %s", first_error(ctx));
+  if (!ok) goto done;
+  const double h0 = ab_coupling_runtime_dt(a);
+  for (int f = 0; f < 60 && ok; f++) {
+    ok = ab_coupling_runtime_advance(ctx, a, 3.0 * h0) == AB_OK;
+    for (int k = 0; k < 3 && ok; k++) ok = ab_coupling_runtime_step(ctx, b) == AB_OK;
+  }
+  ok = ok && ab_coupling_runtime_get(ctx, a, &oa) == AB_OK && ab_coupling_runtime_get(ctx, b, &ob) == AB_OK;
+  AB_TEST_CHECK(ok && memcmp(oa.hub_fixed, ob.hub_fixed, sizeof oa.hub_fixed) == 0 && oa.time == ob.time,
+                "advance(3 h0) x 60 = 180 steps bit for bit (time %.9g / %.9g s)", oa.time, ob.time);
+  /* reference: 4800 sub-steps to 0.3 s */
+  ok = ab_coupling_runtime_reset(ctx, b, 0.0, 1) == AB_OK;
+  for (int f = 0; f < 4800 && ok; f++) ok = ab_coupling_runtime_advance(ctx, b, 0.3 / 4800.0) == AB_OK;
+  ok = ok && ab_coupling_runtime_get(ctx, b, &ob) == AB_OK;
+  AB_TEST_CHECK(ok, "reference to 0.3 s: %s", first_error(ctx));
+  const double hz[3] = {60.0, 100.0, 1000.0};
+  for (int k = 0; k < 3 && ok; k++) {
+    ok = ab_coupling_runtime_reset(ctx, a, 0.0, 1) == AB_OK;
+    const int nf = (int)(0.3 * hz[k] + 0.5);
+    for (int f = 0; f < nf && ok; f++) ok = ab_coupling_runtime_advance(ctx, a, 1.0 / hz[k]) == AB_OK;
+    ok = ok && ab_coupling_runtime_get(ctx, a, &oa) == AB_OK;
+    const double err = max_abs6_diff(oa.hub_fixed, ob.hub_fixed) / max_abs6(ob.hub_fixed);
+    printf("advance at %g Hz (%d frames, sub-step %.4g ms): t = %.12g s, hub loads vs the 62.5 us reference %.3g\n",
+           hz[k], nf, 1e3 * ab_coupling_runtime_dt(a), oa.time, err);
+    AB_TEST_CHECK(ok && fabs(oa.time - 0.3) <= 1e-12, "%g Hz frames reach t = 0.3 s (%.15g)", hz[k], oa.time);
+    AB_TEST_CHECK(err <= 1e-4, "%g Hz frames: hub loads at 0.3 s within 1e-4 (%.3g)", hz[k], err);
+  }
+  ab_ctx_clear(ctx);
+  AB_TEST_CHECK(ab_coupling_runtime_advance(ctx, a, 0.0) == AB_E_USAGE && has_error(ctx, "frame time must be > 0"),
+                "advance(0) refused: %s", first_error(ctx));
+done:
+  ab_coupling_runtime_destroy(&a);
+  ab_coupling_runtime_destroy(&b);
+  ab_ctx_clear(ctx);
+}
+
 int main(int argc, char **argv) {
   ab_ctx *ctx = NULL;
   ab_input_model *model = NULL;
@@ -603,6 +654,7 @@ int main(int argc, char **argv) {
     test_get_no_side_effect(ctx);
     test_input_history(ctx);
     test_rotor_set_omega(ctx, model);
+    test_advance(ctx);
     test_tables_bitwise(ctx, model);
     test_angles_as_read(ctx);
     test_c81_create(ctx);
