@@ -45,7 +45,7 @@ function(ab_module name)
   set_target_properties(ab_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
 endfunction()
 
-# Module graph (DESIGN.md): core <- input; core <- fem <- beam <- modal; core <- aero;
+# Module graph (README.md "Layout"): core <- input; core <- fem <- beam <- modal; core <- aero;
 # coupling uses modal, beam, fem, aero; cli uses everything.
 add_subdirectory(core)
 add_subdirectory(input)

@@ -64,7 +64,7 @@ const char *ab_aero_airfoil_name(const ab_aero_airfoil *af);
 ab_status ab_aero_airfoil_eval(ab_ctx *ctx, const ab_aero_airfoil *af, double alpha, double mach,
                                ab_aero_lookup *hint, ab_aero_coeffs *out);
 
-/* Lift-curve slope near zero lift at M = 0 (for the Lock number, spec/cli.md):
+/* Lift-curve slope near zero lift at M = 0 (for the Lock number, docs/cli.md):
  * zero-lift angle alpha0 = first CL sign change of the M = 0 column nearest alpha = 0 within
  * +-alpha_search, a = (CL(alpha0 + h) - CL(alpha0 - h)) / (2 h), h = half_window. */
 typedef struct ab_aero_slope_opts {
@@ -115,7 +115,7 @@ typedef struct ab_aero_flight {
 } ab_aero_flight;
 
 /* Flight state from rotor speed (rad/s), radius (m), advance ratio and shaft tilt (rad, nose-down
- * positive, spec/input-format.md `operating.shaft_tilt`): lambda_free = mu tan(shaft_tilt); rates zero. */
+ * positive, docs/input-format.md `operating.shaft_tilt`): lambda_free = mu tan(shaft_tilt); rates zero. */
 void ab_aero_flight_init(ab_aero_flight *fl, double omega, double radius, double mu, double shaft_tilt);
 
 /* Motion of one section (elastic blade and induced inflow). */

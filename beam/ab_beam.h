@@ -11,7 +11,7 @@
  *     C        discrete dampers (lag damper), NULL when there is none
  * so that M q'' + (C + Omega G) q' + (H Ke + Omega^2 Komega) q = f for any Omega and H without re-assembly.
  *
- * Frame (../shared/DESIGN.md): x radial outward, y in the rotor plane toward the leading edge, z up.
+ * Frame (docs/input-format.md): x radial outward, y in the rotor plane toward the leading edge, z up.
  * Node DOFs, in this order: u (axial, x), v (lag, y), w (flap, z), phi (elastic twist about x, nose-up),
  * the lag bending rotation (= v' when shear-rigid) and the flap bending rotation (= w' when shear-rigid).
  * Elements may add internal DOFs (flt: torsion mid-node, axial inner nodes).

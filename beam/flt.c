@@ -37,7 +37,7 @@
  *   theta_I   principal mass axes angle: the centre of mass lies at e_cg along c_I = (cos theta_I,
  *             sin theta_I), and the mass second moments about the reference axis are
  *             J = I_lag c_I c_I^T + I_flap n_I n_I^T, so the torsional inertia about the reference axis
- *             is I_flap + I_lag (spec/input-format.md) - this includes m e_cg^2, and I_lag >= m e_cg^2
+ *             is I_flap + I_lag (docs/input-format.md) - this includes m e_cg^2, and I_lag >= m e_cg^2
  *             is required (checked). Same section model as timoshenko.c;
  *   e_sc      the element's v, w, u DOFs are those of the shear-centre axis (the flexural axis of a
  *             shear-rigid beam with free warping; the reference axis is then not the flexural axis).

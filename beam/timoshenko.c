@@ -35,7 +35,7 @@
  * Inertia (consistent): each section is a rigid body with mass m, first moment S = m e_cg c_I and second
  * moment Q = I_lag c_I c_I^T + I_flap n_I n_I^T about the elastic axis (principal mass axes at theta_I;
  * I_flap, I_lag include the offset m e_cg^2, so the torsional inertia about the elastic axis is
- * I_flap + I_lag as in spec/input-format.md). Its kinetic energy in the frame rotating at Omega
+ * I_flap + I_lag as in docs/input-format.md). Its kinetic energy in the frame rotating at Omega
  * (rotor axis (sin beta_p, 0, cos beta_p) in the coned blade frame) yields, through ab_beam_rigid_inertia:
  * mass (translation, rotary inertia, offset coupling of flap/lag with torsion), the Coriolis matrix
  * G = 2 int E^T [omega]x E dm, and the centrifugal potential -1/2 Omega^2 int |omega x p|^2 dm

@@ -3,7 +3,7 @@
  *
  * SPDX-License-Identifier: GPL-2.0-or-later
  *
- * Undamped problem (../shared/DESIGN.md "Modes"): K x = omega^2 M x, K = H Ke + Omega^2 Komega,
+ * Undamped problem (modal/README.md): K x = omega^2 M x, K = H Ke + Omega^2 Komega,
  * solved with ARPACK dsaupd/dseupd in shift-invert mode (mode 3) with a CHOLMOD factorisation of
  * K - sigma M. The shift is chosen below the lowest eigenvalue so that K - sigma M is positive
  * definite even when K is singular or indefinite (rigid hinged-blade modes, spin softening).

@@ -1,4 +1,4 @@
-/* aeroblade modal: energy fractions, dominant kind, labels (spec/cli.md), modal assurance criterion.
+/* aeroblade modal: energy fractions, dominant kind, labels (docs/cli.md), modal assurance criterion.
  *
  * Energy fraction of kind k (axial, lag, flap, torsion) in mode x: the kinetic energy of the DOFs of
  * that kind alone, E_k = x_k^T M_kk x_k (M_kk the block of M whose row and column DOFs are both of

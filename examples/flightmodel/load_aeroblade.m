@@ -1,5 +1,5 @@
 function ab = load_aeroblade(file)
-% LOAD_AEROBLADE  Load an aeroblade reduced-blade export (MAT v5, spec/export-format.md).
+% LOAD_AEROBLADE  Load an aeroblade reduced-blade export (MAT v5, docs/export-format.md).
 %   ab = load_aeroblade('ghm.mat') returns a struct with
 %     ab.meta            metadata (units, frames, omega_ref, H, ...)
 %     ab.M, ab.Ke, ab.Komega, ab.G, ab.C    modal matrices (n x n)

@@ -4,7 +4,7 @@
     python3 read_export.py EXPORT.mat [--omega RAD_S]
 
 x = [q; q'] (q: mass-normalised modal coordinates), u = generalised modal forces,
-x' = A x + B u, y = C x + D u (spec/export-format.md; outputs named in ss_outputs).
+x' = A x + B u, y = C x + D u (docs/export-format.md; outputs named in ss_outputs).
 K(Omega) = H Ke + Omega^2 Komega rebuilds the stiffness at another rotor speed (gyroplane, run-up).
 SPDX-License-Identifier: GPL-2.0-or-later"""
 import argparse
