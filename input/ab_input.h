@@ -3,7 +3,7 @@
  *
  * SPDX-License-Identifier: GPL-2.0-or-later
  *
- * Contract: ../shared/spec/input-format.md. Everything here is *definition*: plain data, no solver
+ * File format: docs/input-format.md. Everything here is *definition*: plain data, no solver
  * state. Units are converted at this boundary: angles are stored in radians, rotor speed in rad/s.
  * Every item remembers where it came from (ab_srcloc: file:line:col) so that later modules can
  * point a user at the offending line. The file-name strings the locations point to are owned by
@@ -23,7 +23,7 @@ extern "C" {
 #endif
 
 /* ---------------------------------------------------------------------------------------------
- * Section table (spec/input-format.md "Section table"). Columns indexed by ab_input_col. */
+ * Section table (docs/input-format.md "Section table"). Columns indexed by ab_input_col. */
 typedef enum ab_input_col {
   AB_INPUT_COL_R = 0,         /* m, radius from the rotor centre (required) */
   AB_INPUT_COL_MASS,          /* kg/m (required) */
@@ -204,7 +204,7 @@ typedef struct ab_input_model {
   const char *format;
 } ab_input_model;
 
-/* Read a model: a YAML file (spec/input-format.md) or, when the name ends in .bmi, an NREL BModes
+/* Read a model: a YAML file (docs/input-format.md) or, when the name ends in .bmi, an NREL BModes
  * main input file with its section-properties file (read with BModes conventions). On AB_E_INPUT
  * the context holds one record per problem found, each with its location. */
 ab_status ab_input_model_read(ab_ctx *ctx, const char *path, ab_input_model **model);
@@ -239,7 +239,7 @@ ab_status ab_input_bmodes_read(ab_ctx *ctx, const char *path, ab_input_model **m
 ab_status ab_input_model_write(ab_ctx *ctx, const ab_input_model *model, const char *dir, const char *stem);
 
 /* ---------------------------------------------------------------------------------------------
- * C81 airfoil tables (spec/input-format.md "C81 airfoil tables"). Plain data; interpolation is in aero/. */
+ * C81 airfoil tables (docs/input-format.md "C81 airfoil tables"). Plain data; interpolation is in aero/. */
 typedef struct ab_input_c81_block {
   int n_mach, n_alpha;
   double *mach;   /* n_mach, increasing */

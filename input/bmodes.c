@@ -780,7 +780,7 @@ static char *relative_to(ab_ctx *ctx, const char *base_path, const char *name) {
 }
 
 static void model_defaults(ab_input_model *m) {
-  /* the YAML reader's defaults (spec/input-format.md) for everything a .bmi does not say */
+  /* the YAML reader's defaults (docs/input-format.md) for everything a .bmi does not say */
   m->structure.stiffness_factor = 1.0;
   m->structure.f_flap = m->structure.f_lag = m->structure.f_torsion = m->structure.f_axial = 1.0;
   m->structure.f_mass = m->structure.f_damping = 1.0;

@@ -1,4 +1,4 @@
-/* C81 airfoil table reader (spec/input-format.md "C81 airfoil tables").
+/* C81 airfoil table reader (docs/input-format.md "C81 airfoil tables").
  * SPDX-License-Identifier: GPL-2.0-or-later
  *
  * Layout (Fortran formats):

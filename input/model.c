@@ -1,4 +1,4 @@
-/* aeroblade input: the YAML model reader (spec/input-format.md) on libfyaml.
+/* aeroblade input: the YAML model reader (docs/input-format.md) on libfyaml.
  * SPDX-License-Identifier: GPL-2.0-or-later
  *
  * The document is parsed by libfyaml (its own diagnostics are collected, never printed, and come out as
@@ -431,7 +431,7 @@ static void parse_root(rd *r, const kv *top) {
   for (i = 0; i < 3; i++) {
     const kv *k = &s[FLAP_SPRING + i];
     if (get_num(r, k, P, hinge_units[i], NUM_GE0, hinge_vals[i]) != 1) continue;
-    /* a zero spring on a clamped root is harmless (the spec's own example has one); anything else is a mistake */
+    /* a zero spring on a clamped root is harmless (templates carry `lag_spring: 0.0`); anything else is a mistake */
     if (r->type_ok && root->type == AB_INPUT_ROOT_CLAMPED && *hinge_vals[i] != 0.0) {
       size_t len;
       const char *tx = scalar(k->val, &len);
@@ -833,7 +833,7 @@ static ab_status parse_aero(rd *r, const kv *top) {
       get_int(r, &in[HARM], "aero.inflow", 0, &a->harmonics);
       get_int(r, &in[POLY], "aero.inflow", 1, &a->polynomials);
       /* a value other than the default on another model is likely a mistake (the default is template text,
-       * as in the spec's own example): say it is ignored */
+       * as in many model files): say it is ignored */
       for (i = HARM; i <= POLY; i++)
         if (in[i].key && model >= 0 && model != 2 && (i == HARM ? a->harmonics : a->polynomials) != 4)
           ab_warn_set(r->ctx, key_loc(r, &in[i], iw), "aero.inflow.%s applies to peters-he only; ignored for %s",
@@ -1164,7 +1164,7 @@ static ab_status model_new(ab_ctx *ctx, const char *name, ab_input_model **out) 
     goto cleanup;
   }
   AB_ALLOC(m->name, 1);
-  /* defaults of spec/input-format.md */
+  /* defaults of docs/input-format.md */
   m->structure.stiffness_factor = 1.0;
   m->structure.f_flap = m->structure.f_lag = m->structure.f_torsion = m->structure.f_axial = 1.0;
   m->structure.f_mass = m->structure.f_damping = 1.0;

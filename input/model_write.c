@@ -1,4 +1,4 @@
-/* aeroblade input: write a model definition as aeroblade YAML + sections CSV (spec/input-format.md).
+/* aeroblade input: write a model definition as aeroblade YAML + sections CSV (docs/input-format.md).
  *
  * SPDX-License-Identifier: GPL-2.0-or-later
  *
@@ -19,7 +19,7 @@
 
 #include "input/ab_input.h"
 
-/* Section-table column names: the contract of spec/input-format.md, in ab_input_col order. */
+/* Section-table column names: as in docs/input-format.md, in ab_input_col order. */
 static const char *const COL_NAME[AB_INPUT_NCOL] = {"r",     "mass",      "EI_flap",   "EI_lag",    "GJ",
                                                     "EA",    "GA_flap",   "GA_lag",    "I_flap",    "I_lag",
                                                     "twist", "cg_offset", "tc_offset", "sc_offset", "inertia_twist",

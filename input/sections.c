@@ -1,4 +1,4 @@
-/* aeroblade input: the section table (spec/input-format.md "Section table"): column names and units,
+/* aeroblade input: the section table (docs/input-format.md "Section table"): column names and units,
  * validation of a table of tokens into ab_input_sections (shared by the CSV file and the inline YAML
  * form), and the CSV reader with its own line/column tracking.
  * SPDX-License-Identifier: GPL-2.0-or-later */
