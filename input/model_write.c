@@ -163,7 +163,7 @@ static ab_status write_yaml(ab_ctx *ctx, const ab_input_model *m, const char *cs
   const ab_input_operating *o = &m->operating;
   int is_bmi = m->format && strcmp(m->format, "bmi") == 0;
 
-  fprintf(f, "# aeroblade %s model (spec/input-format.md), written by ab_input_model_write\n", AB_VERSION_STRING);
+  fprintf(f, "# aeroblade %s model (docs/input-format.md), written by ab_input_model_write\n", AB_VERSION_STRING);
   put_comment_text(f, "# source: ", m->path);
   fprintf(f, "# source format: %s\n", m->format ? m->format : "unknown");
   if (is_bmi)
