@@ -1,4 +1,4 @@
-/* aeroblade input: write a model definition as aeroblade YAML + sections CSV (spec/input-format.md).
+/* aeroblade input: write a model definition as aeroblade YAML + sections CSV (docs/input-format.md).
  *
  * SPDX-License-Identifier: GPL-2.0-or-later
  *
@@ -19,7 +19,7 @@
 
 #include "input/ab_input.h"
 
-/* Section-table column names: the contract of spec/input-format.md, in ab_input_col order. */
+/* Section-table column names: as in docs/input-format.md, in ab_input_col order. */
 static const char *const COL_NAME[AB_INPUT_NCOL] = {"r",     "mass",      "EI_flap",   "EI_lag",    "GJ",
                                                     "EA",    "GA_flap",   "GA_lag",    "I_flap",    "I_lag",
                                                     "twist", "cg_offset", "tc_offset", "sc_offset", "inertia_twist",
@@ -163,7 +163,7 @@ static ab_status write_yaml(ab_ctx *ctx, const ab_input_model *m, const char *cs
   const ab_input_operating *o = &m->operating;
   int is_bmi = m->format && strcmp(m->format, "bmi") == 0;
 
-  fprintf(f, "# aeroblade %s model (spec/input-format.md), written by ab_input_model_write\n", AB_VERSION_STRING);
+  fprintf(f, "# aeroblade %s model (docs/input-format.md), written by ab_input_model_write\n", AB_VERSION_STRING);
   put_comment_text(f, "# source: ", m->path);
   fprintf(f, "# source format: %s\n", m->format ? m->format : "unknown");
   if (is_bmi)
