@@ -3,7 +3,7 @@
  *
  * SPDX-License-Identifier: GPL-2.0-or-later
  *
- * Equations per blade k at azimuth psi_k = psi + 2 pi k / Nb (../shared/DESIGN.md "Aeroelastic loop"):
+ * Equations per blade k at azimuth psi_k = psi + 2 pi k / Nb (coupling/README.md, docs/theory.md):
  *     M~ q'' + (C~ + Omega G~) q' + (H Ke~ + Omega^2 Komega~) q = U^T F_aero + U^T F_hub
  * with the reduced blade of modal/ (ab_modal_reduced), blade-element loads of aero/ at the reduced
  * model's stations (elastic motion from the mode shapes), inflow states, and optional prescribed hub
@@ -223,7 +223,7 @@ typedef struct ab_coupling_periodic_opts {
 } ab_coupling_periodic_opts;
 void ab_coupling_periodic_opts_default(ab_coupling_periodic_opts *o);
 
-/* Revolution averages of blade 0 (flapping from the tip flap deflection / (R - e), spec/cli.md). */
+/* Revolution averages of blade 0 (flapping from the tip flap deflection / (R - e), docs/cli.md). */
 typedef struct ab_coupling_rev {
   double ct, cq, cp, ct_aero, cmx_aero, cmy_aero;
   double beta0, beta1c, beta1s;                /* rad */

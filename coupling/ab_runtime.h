@@ -1,4 +1,4 @@
-/* aeroblade export of the reduced blade (spec/export-format.md) and the simulator runtime.
+/* aeroblade export of the reduced blade (docs/export-format.md) and the simulator runtime.
  *
  * SPDX-License-Identifier: GPL-2.0-or-later
  *
@@ -6,7 +6,7 @@
  * does (ab_coupling_blade_build: beam, undamped rotating modes at (H, Omega_ref), reduction at the aero
  * stations) and writes one file, MAT v5 (libmatio, uncompressed, one top-level variable per item) or JSON
  * (cJSON, one key per item, matrices as arrays of rows), through a temporary name renamed at the end:
- * a half-written export never appears under the target name. Items and meanings: spec/export-format.md;
+ * a half-written export never appears under the target name. Items and meanings: docs/export-format.md;
  * additional items carried so that the runtime needs nothing else (all SI, angles deg unless noted):
  *   damping_ratio (n)          damping ratio of each mode of freq_hz (first-order solve, as `modes --coriolis`)
  *   freq_undamped_hz (n)       undamped rotating frequencies of the kept modes (the reduction basis)

@@ -1,4 +1,4 @@
-/* Export of the reduced blade (spec/export-format.md): the in-memory export built from a model, its item
+/* Export of the reduced blade (docs/export-format.md): the in-memory export built from a model, its item
  * names and shapes, content checks shared by the readers, SHA-256 (FIPS 180-4) of the model file.
  * SPDX-License-Identifier: GPL-2.0-or-later */
 #define _POSIX_C_SOURCE 200809L

@@ -85,7 +85,7 @@ ab_status ab_exp_write_mat(ab_ctx *ctx, const ab_exp *e, const char *path) {
   quiet_matio();
   AB_TRY(ab_exp_digest(ctx, e, hex));
   AB_TRY(ab_atomic_tmpname(ctx, path, tmp, sizeof tmp));
-  mat = Mat_CreateVer(tmp, "MATLAB 5.0 MAT-file, written by aeroblade (reduced blade export, spec/export-format.md)",
+  mat = Mat_CreateVer(tmp, "MATLAB 5.0 MAT-file, written by aeroblade (reduced blade export, docs/export-format.md)",
                       MAT_FT_MAT5);
   AB_CHECK(mat, AB_E_IO, "%s: cannot create the MAT file (temporary %s)", path, tmp);
   have_tmp = 1;

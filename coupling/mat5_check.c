@@ -21,7 +21,7 @@
  * element format, miMATRIX subelements per array class).
  * Compressed variables (miCOMPRESSED, MATLAB's default `save`, -v7) are inflated here with zlib (bounded:
  * at most MAT5_MAX_INFLATE bytes) and their content checked the same way: it must be exactly one miMATRIX.
- * aeroblade writes uncompressed files (spec/export-format.md), but an export re-saved by MATLAB loads.
+ * aeroblade writes uncompressed files (docs/export-format.md), but an export re-saved by MATLAB loads.
  * Sparse, object, function and opaque classes are refused: an aeroblade export has none, and libmatio's
  * readers of them trust further counts.
  * SPDX-License-Identifier: GPL-2.0-or-later */
