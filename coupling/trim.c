@@ -184,9 +184,12 @@ ab_status ab_coupling_trim(ab_ctx *ctx, ab_coupling_rotor *r, const ab_coupling_
   out->converged = norm <= 1.0;
   AB_CHECK(out->converged, AB_E_NO_CONVERGENCE,
            "trim did not converge in %d iterations: CT - target = %.3g (tolerance %.3g), beta_1c = %.3g deg, "
-           "beta_1s = %.3g deg (tolerance %.3g deg)",
+           "beta_1s = %.3g deg (tolerance %.3g deg); last controls: collective %.4g, cyclic_c %.4g, cyclic_s %.4g deg, "
+           "CT %.4g against the target %.4g%s",
            iter, res[0], o.tol_ct, nx == 3 ? res[1] / AB_DEG : 0.0, nx == 3 ? res[2] / AB_DEG : 0.0,
-           o.tol_beta / AB_DEG);
+           o.tol_beta / AB_DEG, out->controls.collective / AB_DEG, out->controls.cyclic_c / AB_DEG,
+           out->controls.cyclic_s / AB_DEG, rev.ct, o.ct,
+           res[0] < 0.0 ? ": the target may be beyond what the rotor can lift (stall)" : "");
 cleanup:
   if (st != AB_OK && out) {
     out->iterations = iter;

@@ -1,11 +1,10 @@
 /* `aeroblade simulate` and `aeroblade trim` against spec/cli.md: JSON keys, history file, exit codes and
  * usage messages.
  * SPDX-License-Identifier: GPL-2.0-or-later */
-#include "ab_test.h"
-
+#include <cjson/cJSON.h>
 #include <sys/wait.h>
 
-#include <cjson/cJSON.h>
+#include "ab_test.h"
 
 /* Run a command; stdout into out (n bytes), stderr appended to err; returns the exit status. */
 static int run(const char *cmd, char *out, size_t n, char *err, size_t ne) {
@@ -85,7 +84,8 @@ int main(void) {
   AB_TEST_CHECK(rc == 1 && strstr(err, "--revs must be >= 1"), "simulate --revs 0: exit 1 (%d, %s)", rc, err);
   snprintf(cmd, sizeof cmd, "%s simulate %s/ghm.yaml --dpsi 90", AB_CLI, AB_EXAMPLES_DIR);
   rc = run(cmd, out, sizeof out, err, sizeof err);
-  AB_TEST_CHECK(rc == 1 && strstr(err, "--dpsi must be in (0, 45] deg"), "simulate --dpsi 90: exit 1 (%d, %s)", rc, err);
+  AB_TEST_CHECK(rc == 1 && strstr(err, "--dpsi must be in (0, 45] deg"), "simulate --dpsi 90: exit 1 (%d, %s)", rc,
+                err);
   snprintf(cmd, sizeof cmd, "%s trim %s/bo105.yaml", AB_CLI, AB_EXAMPLES_DIR);
   rc = run(cmd, out, sizeof out, err, sizeof err);
   AB_TEST_CHECK(rc == 1 && strstr(err, "trim: --ct X is required"), "trim without --ct: exit 1 (%d, %s)", rc, err);
@@ -113,15 +113,17 @@ int main(void) {
    * the last good step, no NaN */
   FILE *y = fopen("drift.yaml", "w");
   if (y) {
-    fputs("name: hinged blade without lag spring or damper\n"
-          "rotor: {blades: 4, radius: 5.0, speed: 40.0}\n"
-          "blade:\n  root: {type: hinged, offset: 0.0}\n  elements: 4\n  sections:\n"
-          "    columns: [r, mass, EI_flap, EI_lag, GJ, EA, I_flap, I_lag, chord]\n"
-          "    rows: [[0.0, 10.0, 1e9, 1e9, 1e8, 1e12, 1e-4, 1e-3, 0.3], [5.0, 10.0, 1e9, 1e9, 1e8, 1e12, 1e-4, 1e-3, 0.3]]\n"
-          "reduction: {modes: 2}\n"
-          "aero:\n  stations: 20\n  linear: {cl_alpha: 5.7, cl0: 0.0, cd0: 0.01}\n  inflow: {model: uniform}\n"
-          "operating: {collective: 10.0}\nsimulation: {dpsi: 2.0, revs: 30}\n",
-          y);
+    fputs(
+        "name: hinged blade without lag spring or damper\n"
+        "rotor: {blades: 4, radius: 5.0, speed: 40.0}\n"
+        "blade:\n  root: {type: hinged, offset: 0.0}\n  elements: 4\n  sections:\n"
+        "    columns: [r, mass, EI_flap, EI_lag, GJ, EA, I_flap, I_lag, chord]\n"
+        "    rows: [[0.0, 10.0, 1e9, 1e9, 1e8, 1e12, 1e-4, 1e-3, 0.3], [5.0, 10.0, 1e9, 1e9, 1e8, 1e12, 1e-4, 1e-3, "
+        "0.3]]\n"
+        "reduction: {modes: 2}\n"
+        "aero:\n  stations: 20\n  linear: {cl_alpha: 5.7, cl0: 0.0, cd0: 0.01}\n  inflow: {model: uniform}\n"
+        "operating: {collective: 10.0}\nsimulation: {dpsi: 2.0, revs: 30}\n",
+        y);
     fclose(y);
   }
   snprintf(cmd, sizeof cmd, "%s simulate drift.yaml --json --history drift_history.csv", AB_CLI);
@@ -144,5 +146,38 @@ int main(void) {
   }
   AB_TEST_CHECK(drows > 100 && !nan_found, "divergence history written up to the last good step without NaN (%d rows)",
                 drows);
+  /* model A (tests/coupling/data/model_a.yaml) with 6 kept modes (elastic modes at 545 and 1766 /rev): the default
+   * exponential integrator trims it, and the JSON carries the periodic solve's Newton residuals; RK4 is refused
+   * before running, naming the mode and its largest stable step */
+  snprintf(cmd, sizeof cmd, "%s trim %s/../tests/coupling/data/model_a.yaml --modes 6 --ct 0.005 --json", AB_CLI,
+           AB_EXAMPLES_DIR);
+  rc = run(cmd, out, sizeof out, err, sizeof err);
+  AB_TEST_CHECK(rc == 0, "model A, 6 modes: trim exit 0 (%d, %.300s)", rc, err);
+  j = cJSON_Parse(out);
+  if (j) {
+    const cJSON *per = cJSON_GetObjectItemCaseSensitive(j, "periodic");
+    const cJSON *nr = per ? cJSON_GetObjectItemCaseSensitive(per, "newton_residuals") : NULL;
+    const cJSON *ig = per ? cJSON_GetObjectItemCaseSensitive(per, "integrator") : NULL;
+    AB_TEST_CHECK(
+        cJSON_IsArray(nr) && cJSON_GetArraySize(nr) >= 2 && cJSON_IsString(ig) && strcmp(ig->valuestring, "etd") == 0,
+        "model A trim JSON: periodic.integrator etd and the Newton residuals");
+    /* blade-element momentum theory: theta_0 = 6 CT / (sigma a) + 1.5 sqrt(CT / 2) = 8.2239 deg (test_coupling_robust)
+     */
+    const cJSON *ctl = cJSON_GetObjectItemCaseSensitive(j, "controls");
+    AB_TEST_REL(ctl ? num(ctl, "collective") : 0.0, 8.2239, 0.01, "model A collective vs momentum theory");
+    cJSON_Delete(j);
+  }
+  snprintf(cmd, sizeof cmd, "%s simulate %s/../tests/coupling/data/model_a.yaml --modes 6 --integrator rk4", AB_CLI,
+           AB_EXAMPLES_DIR);
+  rc = run(cmd, out, sizeof out, err, sizeof err);
+  AB_TEST_CHECK(rc == 1 && strstr(err, "the rk4 integrator is unstable at dpsi = 2 deg for kept mode 6") &&
+                    strstr(err, "largest stable step is dpsi = 0.09") && out[0] == '\0',
+                "model A, 6 modes, RK4 refused before running, no numbers (%d, %.300s)", rc, err);
+  /* an unreachable thrust: exit 2 with the residuals and the last controls */
+  snprintf(cmd, sizeof cmd, "%s trim %s/ghm.yaml --ct 0.05", AB_CLI, AB_EXAMPLES_DIR);
+  rc = run(cmd, out, sizeof out, err, sizeof err);
+  AB_TEST_CHECK(rc == 2 && strstr(err, "trim did not converge") && strstr(err, "CT - target = ") &&
+                    strstr(err, "beyond what the rotor can lift"),
+                "unreachable CT 0.05: exit 2 with residuals (%d, %.300s)", rc, err);
   return ab_test_summary();
 }
