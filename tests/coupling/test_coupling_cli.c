@@ -1,6 +1,7 @@
 /* `aeroblade simulate` and `aeroblade trim` against spec/cli.md: JSON keys, history file, exit codes and
  * usage messages.
  * SPDX-License-Identifier: GPL-2.0-or-later */
+#define _POSIX_C_SOURCE 200809L /* popen */
 #include <cjson/cJSON.h>
 #include <sys/wait.h>
 
