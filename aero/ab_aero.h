@@ -32,7 +32,9 @@ typedef struct ab_aero_coeffs {
 } ab_aero_coeffs;
 
 /* Analytic coefficient model, seed 004 eqs 23-25 (alpha in rad, no Mach dependence):
- *   CL = cl0 + cl_alpha a,  CD = cd0 + cd1 a + cd2 a^2,  CM = cm0 + cm1 a + cm2 a^2 + cm3 a^3.
+ *   CL = cl0 + cl_alpha a,  CD = cd0 + cd1 a + cd2 a^2,  CM = cm0 + cm1 a + cm2 a^2 + cm3 a^3,
+ * a = alpha in [-90, 90) deg; in reverse flow a = alpha -+ 180 deg, the angle to the reversed chord (small-angle
+ * thin-airfoil behaviour, a flat plate's lift repeating every 180 deg).
  * (The model file's `aero.linear` gives cl_alpha, cl0, cd0, cd1, cd2, cm0; cm1..cm3 default 0.) */
 typedef struct ab_aero_linear {
   double cl_alpha, cl0;

@@ -137,6 +137,13 @@ static void linear_eval(const ab_aero_airfoil *af, double alpha, double mach, ab
   (void)hint;
   const ab_aero_linear *c = &af->lin;
   double a = (alpha < -AB_PI || alpha > AB_PI) ? wrap_pi(alpha) : alpha;
+  /* a small-angle (thin-airfoil) model: in reverse flow it is evaluated at the angle to the reversed chord,
+   * alpha -+ 180 deg, as a flat plate's lift repeats every 180 deg (at alpha = 180 deg it would otherwise give
+   * CL = cl_alpha pi) */
+  if (a >= 0.5 * AB_PI)
+    a -= AB_PI;
+  else if (a < -0.5 * AB_PI)
+    a += AB_PI;
   out->cl = c->cl0 + c->cl_alpha * a;                          /* seed 004 eq 23 */
   out->cd = c->cd0 + (c->cd1 + c->cd2 * a) * a;                /* seed 004 eq 24 */
   out->cm = c->cm0 + (c->cm1 + (c->cm2 + c->cm3 * a) * a) * a; /* seed 004 eq 25 */

@@ -68,5 +68,6 @@ int ab_cli_hstudy(ab_ctx *ctx, ab_cli_args *args, const ab_cli_common *common);
 int ab_cli_simulate(ab_ctx *ctx, ab_cli_args *args, const ab_cli_common *common);
 int ab_cli_trim(ab_ctx *ctx, ab_cli_args *args, const ab_cli_common *common);
 int ab_cli_export(ab_ctx *ctx, ab_cli_args *args, const ab_cli_common *common);
+int ab_cli_stability(ab_ctx *ctx, ab_cli_args *args, const ab_cli_common *common);
 
 #endif

@@ -48,6 +48,12 @@ static const command commands[] = {
      "aeroblade trim MODEL --ct X [--mu X] [--modes N] [--integrator etd|etdrk4|rk4|abm4|auto] [--json]\n"
      "  --ct: thrust coefficient CT = T / (rho pi R^2 (Omega R)^2), 0 < X <= 0.1 (real rotors: 0.002-0.02)",
      "trim the aeroelastic rotor: hover collective, or wind-tunnel trim (zero 1/rev flapping) in forward flight", 1},
+    {"stability", ab_cli_stability,
+     "aeroblade stability MODEL [--ct X | --collective DEG] [--mu X] [--rpm X | --rpm FROM:TO:N] [--modes N]\n"
+     "                          [--method auto|eigen|floquet] [--plot FILE.png|.svg|.pdf] [--json]\n"
+     "  linearised about the periodic state (trimmed to --ct, or at --collective); hover: multiblade eigenvalues,\n"
+     "  forward flight: Floquet exponents; real part [1/s] > 0 is unstable",
+     "aeroelastic stability: modal damping and frequency of the linearised rotor (one speed or a sweep)", 0},
     {"check", ab_cli_check, "aeroblade check MODEL [--rpm X | --omega X] [--json]",
      "validate a model and summarise it (mass, moments, Lock number, solidity, root centrifugal force)", 0},
     {"polar", ab_cli_polar,

@@ -146,6 +146,9 @@ void ab_coupling_rotor_set_H(ab_coupling_rotor *rotor, double H);
  * scale (d/dt = Omega d/d(Omega t)) and the section velocities follow Omega at every evaluation. The modal damping
  * C~ is kept. No allocation. */
 ab_status ab_coupling_rotor_set_omega(ab_ctx *ctx, ab_coupling_rotor *rotor, double omega);
+/* Hold the uniform momentum inflow at its current value (1) or re-solve it after every step (0, default): the
+ * linear stability models freeze it at the trim value. No effect on the dynamic inflow models. */
+void ab_coupling_rotor_freeze_inflow(ab_coupling_rotor *rotor, int frozen);
 /* Restart the multistep history (next step RK4): call it at a real discontinuity of an input with
  * input_history KEEP or REFRESH. No effect on RK4. */
 void ab_coupling_rotor_restart(ab_coupling_rotor *rotor);
@@ -286,6 +289,55 @@ typedef struct ab_coupling_trim_result {
  * max_iter pass; res is filled in either case. */
 ab_status ab_coupling_trim(ab_ctx *ctx, ab_coupling_rotor *rotor, const ab_coupling_trim_opts *opts,
                            ab_coupling_trim_result *res);
+
+/* ---- aeroelastic stability ----------------------------------------------------------------------
+ * The rotor linearised about its current (periodic) state, the uniform momentum inflow frozen at its value there,
+ * the dynamic inflow models with their states. EIGEN (axisymmetric: hover, no hub motion): the Jacobian of the
+ * equations by central differences, turned to multiblade coordinates (collective, cyclic cos / sin pairs,
+ * differential), its eigenvalues. FLOQUET: the map over 1/Nb revolution with the blade shift (identical blades; one
+ * revolution otherwise) by ab_coupling_rotor_monodromy, in multiblade coordinates; exponents s = ln(z) / (T / Nb),
+ * the frequency branch chosen by the eigenvector's content (dominant blade mode and multiblade harmonic, whirl
+ * sense of the cyclic pair). AUTO: EIGEN when axisymmetric, else FLOQUET. Labels from the participation factors
+ * (right times left eigenvector): "collective flap", "progressive lag", "regressing lag", "differential flap",
+ * "inflow", higher blade modes with their blade label ("progressive flap 2F"). */
+typedef enum ab_coupling_stab_method {
+  AB_COUPLING_STAB_AUTO = 0,
+  AB_COUPLING_STAB_EIGEN = 1,
+  AB_COUPLING_STAB_FLOQUET = 2
+} ab_coupling_stab_method;
+const char *ab_coupling_stab_method_name(ab_coupling_stab_method m);
+
+typedef struct ab_coupling_stab_opts {
+  ab_coupling_stab_method method; /* default AUTO */
+  double fd_step;                 /* relative difference step (default 1e-6 of each state's scale) */
+  int symmetric;                  /* 1 (default): the 1/Nb-revolution map of identical blades (Floquet) */
+} ab_coupling_stab_opts;
+void ab_coupling_stab_opts_default(ab_coupling_stab_opts *o);
+
+typedef struct ab_coupling_stab_mode {
+  double real;                            /* 1/s, real part of the characteristic exponent (> 0: unstable) */
+  double omega;                           /* rad/s, damped frequency >= 0 (fixed frame for multiblade modes) */
+  double freq_hz, per_rev, damping_ratio; /* omega / 2 pi, omega / Omega, -real / |s| */
+  int unstable;
+  int blade_mode;       /* dominant kept mode (0-based), -1 for an inflow mode */
+  int harmonic;         /* multiblade harmonic: 0 collective, m >= 1 cyclic, -1 differential, -2 inflow */
+  double participation; /* of the dominant blade mode and harmonic (or of the inflow states) */
+  char label[80];
+  char blade_label[16]; /* "1F", "1L", "2F", "1T" ("-" for inflow) */
+  char frame[10];       /* "fixed" (multiblade) or "rotating" (one blade) */
+} ab_coupling_stab_mode;
+
+typedef struct ab_coupling_stab_result {
+  ab_coupling_stab_method method; /* the one used */
+  int n;                          /* modes, by increasing frequency (one of each complex pair) */
+  ab_coupling_stab_mode *modes;
+} ab_coupling_stab_result;
+
+/* Stability about the rotor's current state (call after ab_coupling_rotor_periodic or ab_coupling_trim). The rotor's
+ * state is restored. AB_E_USAGE for EIGEN on a rotor that is not axisymmetric. */
+ab_status ab_coupling_stability(ab_ctx *ctx, ab_coupling_rotor *rotor, const ab_coupling_stab_opts *opts,
+                                ab_coupling_stab_result **res);
+void ab_coupling_stab_result_destroy(ab_coupling_stab_result **res);
 
 /* ---- simulation with history ------------------------------------------------------------------- */
 typedef struct ab_coupling_sim_summary {

@@ -59,6 +59,7 @@ struct ab_coupling_rotor {
   double ct_aero, cmx_aero, cmy_aero; /* aerodynamic CT, CMx, CMy (inflow conventions) of the last rhs */
   ab_aero_inflow *inflow;             /* NULL with opts.fixed_inflow */
   int inflow_uniform;                 /* uniform momentum: algebraic, updated after each step */
+  int inflow_frozen;              /* 1: the uniform inflow is held at its current value (linear stability models) */
   int nforce;
   double *forcing, *xdot; /* inflow forcing of the last rhs, inflow state derivative */
   ab_aero_inflow_flight ifl;

@@ -665,6 +665,10 @@ cleanup:
   return st;
 }
 void ab_coupling_rotor_restart(ab_coupling_rotor *r) { ab_coupling_rotor_history_reset(r); }
+void ab_coupling_rotor_freeze_inflow(ab_coupling_rotor *r, int frozen) {
+  r->inflow_frozen = frozen;
+  ab_coupling_rotor_history_reset(r);
+}
 void ab_coupling_rotor_set_aero(ab_coupling_rotor *r, int aero_on) {
   r->aero_on = aero_on;
   (void)integrator_setup(NULL, r); /* the exponential integrators' aerodynamic part; a failure shows at the next step */
@@ -967,7 +971,7 @@ cleanup:
 /* The uniform momentum inflow is algebraic: re-solved from the loads of the last evaluation; momentum theory
  * has no solution for negative thrust on this branch: a negative CT is taken as zero (no induced inflow). */
 static ab_status uniform_update(ab_ctx *ctx, ab_coupling_rotor *r, double *y) {
-  if (!r->inflow_uniform) return AB_OK;
+  if (!r->inflow_uniform || r->inflow_frozen) return AB_OK;
   const int pos = r->ct_aero > 0.0;
   return ab_coupling_inflow_steady(ctx, r, pos ? r->ct_aero : 0.0, pos ? r->cmx_aero : 0.0, pos ? r->cmy_aero : 0.0,
                                    y + 2 * r->n * r->nb);

@@ -189,10 +189,11 @@ static void test_linear(ab_ctx *ctx) {
   AB_TEST_CHECK(strcmp(ab_aero_airfoil_name(af), "linear") == 0, "linear default name");
   const double al[] = {-0.3, -0.05, 0.0, 0.07, 0.25, 3.0};
   for (int k = 0; k < 6; k++) {
-    double a = al[k];
     ab_aero_coeffs c;
-    ab_aero_airfoil_eval(ctx, af, a, 0.6, NULL, &c);
-    /* seed 004 eqs 23-25 written out; exact to rounding (a few ulp) */
+    ab_aero_airfoil_eval(ctx, af, al[k], 0.6, NULL, &c);
+    /* seed 004 eqs 23-25 written out; exact to rounding (a few ulp). Reverse flow (3 rad = 172 deg): the
+     * small-angle model at the angle to the reversed chord, 3 - pi (a flat plate's lift repeats every 180 deg) */
+    const double a = fabs(al[k]) > 0.5 * AB_PI ? al[k] - AB_PI : al[k];
     double cl = L.cl_alpha * a + L.cl0;
     double cd = L.cd2 * a * a + L.cd1 * a + L.cd0;
     double cm = L.cm3 * a * a * a + L.cm2 * a * a + L.cm1 * a + L.cm0;

@@ -9,3 +9,5 @@ ab_test(test_coupling_cli SOURCES test_coupling_cli.c LIBS ab::cjson)
 add_dependencies(test_coupling_cli aeroblade)
 # the robust loop: exponential integrator, Newton shooting, trim on model A and the GHM
 ab_test(test_coupling_robust SOURCES test_coupling_robust.c LIBS ab_coupling ab_modal ab_beam ab_fem ab_aero ab_input ab_core)
+# stability: hover eigenvalues, Floquet, the classical flap equation in forward flight
+ab_test(test_stability SOURCES test_stability.c LIBS ab_coupling ab_modal ab_beam ab_fem ab_aero ab_input ab_core)

@@ -180,5 +180,47 @@ int main(void) {
   AB_TEST_CHECK(rc == 2 && strstr(err, "trim did not converge") && strstr(err, "CT - target = ") &&
                     strstr(err, "beyond what the rotor can lift"),
                 "unreachable CT 0.05: exit 2 with residuals (%d, %.300s)", rc, err);
+  /* stability (docs/cli.md): the GHM in hover trimmed to CT 0.0065, eigen and Floquet; JSON keys; the same
+   * regressing-lag exponent both ways (the two methods on the same linearised rotor: 1e-4 of the rotor speed, the
+   * Floquet map's forward differences and its 2-deg integration) */
+  double rl[2] = {NAN, NAN}, wl[2] = {NAN, NAN};
+  for (int k = 0; k < 2; k++) {
+    snprintf(cmd, sizeof cmd, "%s stability %s/ghm.yaml --ct 0.0065 --method %s --json", AB_CLI, AB_EXAMPLES_DIR,
+             k ? "floquet" : "eigen");
+    rc = run(cmd, out, sizeof out, err, sizeof err);
+    AB_TEST_CHECK(rc == 0, "stability --method %s exit 0 (%d, %.300s)", k ? "floquet" : "eigen", rc, err);
+    j = cJSON_Parse(out);
+    const cJSON *pts = j ? cJSON_GetObjectItemCaseSensitive(j, "points") : NULL;
+    const cJSON *p0 = cJSON_IsArray(pts) ? cJSON_GetArrayItem(pts, 0) : NULL;
+    const cJSON *ms = p0 ? cJSON_GetObjectItemCaseSensitive(p0, "modes") : NULL;
+    const cJSON *me = p0 ? cJSON_GetObjectItemCaseSensitive(p0, "method") : NULL;
+    AB_TEST_CHECK(cJSON_IsArray(ms) && cJSON_GetArraySize(ms) > 10 && cJSON_IsString(me) &&
+                      strcmp(me->valuestring, k ? "floquet" : "eigen") == 0 && isfinite(num(p0, "rpm")) &&
+                      isfinite(num(p0, "collective")) && isfinite(num(p0, "mu")),
+                  "stability JSON: points[0] with method, rpm, mu, collective, modes");
+    const cJSON *m;
+    cJSON_ArrayForEach(m, ms) {
+      const cJSON *lab = cJSON_GetObjectItemCaseSensitive(m, "label");
+      if (cJSON_IsString(lab) && strcmp(lab->valuestring, "regressing lag") == 0) {
+        rl[k] = num(m, "real");
+        wl[k] = num(m, "freq_hz");
+        const cJSON *fr = cJSON_GetObjectItemCaseSensitive(m, "frame");
+        AB_TEST_CHECK(cJSON_IsString(fr) && strcmp(fr->valuestring, "fixed") == 0 && isfinite(num(m, "per_rev")) &&
+                          isfinite(num(m, "damping_ratio")) &&
+                          cJSON_IsBool(cJSON_GetObjectItemCaseSensitive(m, "unstable")),
+                      "stability JSON mode keys (label, frame, freq_hz, per_rev, real, damping_ratio, unstable)");
+      }
+    }
+    const cJSON *ls = j ? cJSON_GetObjectItemCaseSensitive(j, "least_stable") : NULL;
+    AB_TEST_CHECK(ls && isfinite(num(ls, "real")) && isfinite(num(ls, "rpm")), "stability JSON least_stable");
+    cJSON_Delete(j);
+  }
+  printf("GHM hover regressing lag: eigen %.6f 1/s %.6f Hz, Floquet %.6f 1/s %.6f Hz\n", rl[0], wl[0], rl[1], wl[1]);
+  AB_TEST_CHECK(fabs(rl[0] - rl[1]) <= 1e-4 * 41.36 && fabs(wl[0] - wl[1]) * 2.0 * 3.14159265358979 <= 1e-4 * 41.36,
+                "GHM regressing lag: eigen = Floquet");
+  snprintf(cmd, sizeof cmd, "%s stability %s/ghm.yaml --mu 0.2 --method eigen", AB_CLI, AB_EXAMPLES_DIR);
+  rc = run(cmd, out, sizeof out, err, sizeof err);
+  AB_TEST_CHECK(rc == 1 && strstr(err, "the eigen method needs an axisymmetric rotor"),
+                "stability --method eigen in forward flight refused (%d, %.200s)", rc, err);
   return ab_test_summary();
 }

@@ -1,0 +1,220 @@
+/* aeroblade stability: the rotor linearised about its periodic state (trimmed to --ct, or at a fixed collective) at
+ * one rotor speed or over a sweep: multiblade eigenvalues in hover, Floquet exponents otherwise (coupling/).
+ * SPDX-License-Identifier: GPL-2.0-or-later */
+#include <cjson/cJSON.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli/cli.h"
+#include "cli/plot.h"
+#include "coupling/ab_coupling.h"
+
+#define MAX_TRACKS 64
+
+/* One analysis point: reduced blade at omega, periodic state (trimmed or at the collective), stability. */
+static ab_status point(ab_ctx *ctx, const ab_input_model *model, int n_modes, double omega, double mu, int trim,
+                       double ct, double coll, const ab_coupling_stab_opts *so, double *coll_out,
+                       ab_coupling_stab_result **res) {
+  ab_status st = AB_OK;
+  ab_coupling_blade *bl = NULL;
+  ab_coupling_rotor *rot = NULL;
+  ab_coupling_opts o;
+  ab_coupling_opts_default(&o);
+  o.omega = omega;
+  AB_TRY(ab_coupling_blade_build(ctx, model, NULL, n_modes, 0.0, omega, &bl));
+  AB_TRY(ab_coupling_rotor_create(ctx, model, bl->red, &o, &rot));
+  ab_coupling_rotor_set_flight(rot, mu, mu * tan(model->operating.shaft_tilt));
+  ab_coupling_controls c;
+  ab_coupling_rotor_get_controls(rot, &c);
+  if (!trim) c.collective = coll;
+  ab_coupling_rotor_set_controls(rot, &c);
+  AB_TRY(ab_coupling_rotor_init(ctx, rot, 0.0, 1));
+  if (trim) {
+    ab_coupling_trim_opts to;
+    ab_coupling_trim_result tr;
+    ab_coupling_trim_opts_default(&to);
+    to.ct = ct;
+    AB_TRY(ab_coupling_trim(ctx, rot, &to, &tr));
+  } else {
+    ab_coupling_rev rev;
+    AB_TRY(ab_coupling_rotor_periodic(ctx, rot, NULL, &rev));
+  }
+  ab_coupling_rotor_get_controls(rot, &c);
+  *coll_out = c.collective;
+  AB_TRY(ab_coupling_stability(ctx, rot, so, res));
+cleanup:
+  ab_coupling_rotor_destroy(&rot);
+  ab_coupling_blade_destroy(&bl);
+  return st;
+}
+
+int ab_cli_stability(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
+  ab_status st = AB_OK;
+  ab_input_model *model = NULL;
+  ab_coupling_stab_result **res = NULL;
+  double *rpm = NULL, *coll_used = NULL, ct = 0.0, coll = 0.0, mu = 0.0;
+  int n_rpm = 0, multi = 0, modes = 0;
+  const char *method = NULL, *plot = NULL;
+  const int rct = ab_cli_opt_double(ctx, a, "ct", &ct), rco = ab_cli_opt_double(ctx, a, "collective", &coll);
+  const int rmu = ab_cli_opt_double(ctx, a, "mu", &mu), rn = ab_cli_opt_int(ctx, a, "modes", &modes);
+  const int rr = ab_cli_opt_values(ctx, a, "rpm", &rpm, &n_rpm, &multi);
+  const int rme = ab_cli_opt_str(a, "method", &method), rp = ab_cli_opt_str(a, "plot", &plot);
+  const char *path = ab_cli_positional(a, 0);
+  ab_coupling_stab_opts so;
+  ab_coupling_stab_opts_default(&so);
+  if (rct < 0 || rco < 0 || rmu < 0 || rn < 0 || rr < 0) {
+    st = AB_E_USAGE;
+    goto cleanup;
+  }
+  AB_CHECK(path, AB_E_USAGE,
+           "stability: missing MODEL (usage: aeroblade stability MODEL [--ct X | --collective DEG] [--mu X] [--rpm X "
+           "| --rpm FROM:TO:N] [--method auto|eigen|floquet])");
+  AB_CHECK(!(rct && rco), AB_E_USAGE, "stability: give --ct or --collective, not both");
+  AB_CHECK(rct == 0 || (ct > 0.0 && ct <= 0.1), AB_E_USAGE,
+           "stability: --ct %g: a thrust coefficient is typically 0.002-0.02", ct);
+  AB_CHECK(rmu == 0 || mu >= 0.0, AB_E_USAGE, "stability: --mu must be >= 0, got %g", mu);
+  AB_CHECK(rn == 0 || modes >= 1, AB_E_USAGE, "stability: --modes must be >= 1, got %d", modes);
+  for (int i = 0; i < n_rpm; i++)
+    AB_CHECK(rpm[i] > 0.0, AB_E_USAGE, "stability: --rpm must be > 0 (the loop needs a turning rotor), got %g", rpm[i]);
+  if (rme) {
+    if (strcmp(method, "auto") == 0)
+      so.method = AB_COUPLING_STAB_AUTO;
+    else if (strcmp(method, "eigen") == 0)
+      so.method = AB_COUPLING_STAB_EIGEN;
+    else if (strcmp(method, "floquet") == 0)
+      so.method = AB_COUPLING_STAB_FLOQUET;
+    else
+      AB_CHECK(0, AB_E_USAGE, "stability: unknown --method \"%s\": expected auto, eigen or floquet", method);
+  }
+  if (ab_cli_unused(ctx, a)) {
+    st = AB_E_USAGE;
+    goto cleanup;
+  }
+  AB_TRY(ab_input_model_read(ctx, path, &model));
+  if (!rmu) mu = model->operating.mu;
+  const int trim = rct || (!rco && model->operating.has_trim);
+  if (trim && !rct) ct = model->operating.trim_ct;
+  if (!rco)
+    coll = model->operating.collective;
+  else
+    coll *= AB_DEG;
+  if (!rr) {
+    rpm = malloc(sizeof *rpm); /* as ab_cli_opt_values' array: freed with free() */
+    AB_CHECK(rpm, AB_E_NOMEM, "stability: out of memory");
+    rpm[0] = model->rotor.omega * 60.0 / (2.0 * AB_PI);
+    n_rpm = 1;
+  }
+  AB_ALLOC(res, n_rpm);
+  AB_ALLOC(coll_used, n_rpm);
+  for (int i = 0; i < n_rpm; i++) {
+    AB_TRY(point(ctx, model, modes, rpm[i] * 2.0 * AB_PI / 60.0, mu, trim, ct, coll, &so, &coll_used[i], &res[i]));
+    if (!c->quiet && n_rpm > 1) fprintf(stderr, "stability: %d / %d (%.4g rpm)\n", i + 1, n_rpm, rpm[i]);
+  }
+  /* the least stable mode over all points */
+  int li = 0, lj = 0;
+  for (int i = 0; i < n_rpm; i++)
+    for (int j = 0; j < res[i]->n; j++)
+      if (res[i]->modes[j].real > res[li]->modes[lj].real) li = i, lj = j;
+  if (plot && rp) {
+    /* real part and frequency versus rotor speed, one curve per label */
+    static ab_plot_series sr[MAX_TRACKS], sf[MAX_TRACKS];
+    static char names[MAX_TRACKS][80];
+    double *x = NULL, *yr = NULL, *yf = NULL;
+    int nt = 0;
+    for (int i = 0; i < n_rpm; i++)
+      for (int j = 0; j < res[i]->n && nt < MAX_TRACKS; j++) {
+        int k = 0;
+        while (k < nt && strcmp(names[k], res[i]->modes[j].label) != 0) k++;
+        if (k == nt) snprintf(names[nt++], sizeof names[0], "%s", res[i]->modes[j].label);
+      }
+    AB_ALLOC(x, n_rpm);
+    AB_ALLOC(yr, (size_t)nt * n_rpm);
+    AB_ALLOC(yf, (size_t)nt * n_rpm);
+    for (int i = 0; i < n_rpm; i++) x[i] = rpm[i];
+    for (int k = 0; k < nt; k++) {
+      for (int i = 0; i < n_rpm; i++) {
+        yr[k * n_rpm + i] = yf[k * n_rpm + i] = NAN;
+        for (int j = 0; j < res[i]->n; j++)
+          if (strcmp(res[i]->modes[j].label, names[k]) == 0 && isnan(yr[k * n_rpm + i])) {
+            yr[k * n_rpm + i] = res[i]->modes[j].real;
+            yf[k * n_rpm + i] = res[i]->modes[j].freq_hz;
+          }
+      }
+      sr[k] = (ab_plot_series){names[k], n_rpm, x, yr + k * n_rpm, AB_PLOT_LINESPOINTS, 0};
+      sf[k] = (ab_plot_series){names[k], n_rpm, x, yf + k * n_rpm, AB_PLOT_LINESPOINTS, 0};
+    }
+    char extra[256];
+    snprintf(extra, sizeof extra, "set arrow from graph 0, first 0 to graph 1, first 0 nohead lw 2 lc rgb 'red'");
+    ab_plot pan[2] = {{NULL, "", "rotor speed [rpm]", "real part [1/s] (> 0 unstable)", 0, 0, 0, 0, extra, nt, sr},
+                      {NULL, "", "rotor speed [rpm]", "frequency [Hz]", 0, 0, 0, 0, NULL, nt, sf}};
+    char buf[4096];
+    st = ab_cli_plot_panels(ctx, ab_cli_out_path(c, plot, buf, sizeof buf), "aeroelastic stability", 2, pan);
+    ab_free(x);
+    ab_free(yr);
+    ab_free(yf);
+    AB_TRY(st);
+    if (!c->quiet) fprintf(stderr, "wrote %s\n", buf);
+  }
+  if (c->json) {
+    cJSON *j = cJSON_CreateObject(), *pts = cJSON_CreateArray(), *ls = cJSON_CreateObject();
+    cJSON_AddStringToObject(j, "command", "stability");
+    cJSON_AddStringToObject(j, "model", path);
+    for (int i = 0; i < n_rpm; i++) {
+      cJSON *p = cJSON_CreateObject(), *ms = cJSON_CreateArray();
+      cJSON_AddNumberToObject(p, "rotor_speed", rpm[i] * 2.0 * AB_PI / 60.0);
+      cJSON_AddNumberToObject(p, "rpm", rpm[i]);
+      cJSON_AddNumberToObject(p, "mu", mu);
+      cJSON_AddStringToObject(p, "method", ab_coupling_stab_method_name(res[i]->method));
+      cJSON_AddNumberToObject(p, "collective", coll_used[i] / AB_DEG);
+      for (int k = 0; k < res[i]->n; k++) {
+        const ab_coupling_stab_mode *m = &res[i]->modes[k];
+        cJSON *e = cJSON_CreateObject();
+        cJSON_AddStringToObject(e, "label", m->label);
+        cJSON_AddStringToObject(e, "frame", m->frame);
+        cJSON_AddStringToObject(e, "blade_mode", m->blade_label);
+        cJSON_AddNumberToObject(e, "freq_hz", m->freq_hz);
+        cJSON_AddNumberToObject(e, "per_rev", m->per_rev);
+        cJSON_AddNumberToObject(e, "real", m->real);
+        cJSON_AddNumberToObject(e, "damping_ratio", m->damping_ratio);
+        cJSON_AddBoolToObject(e, "unstable", m->unstable);
+        cJSON_AddNumberToObject(e, "participation", m->participation);
+        cJSON_AddItemToArray(ms, e);
+      }
+      cJSON_AddItemToObject(p, "modes", ms);
+      cJSON_AddItemToArray(pts, p);
+    }
+    cJSON_AddItemToObject(j, "points", pts);
+    if (res[li]->n > 0) {
+      cJSON_AddNumberToObject(ls, "rpm", rpm[li]);
+      cJSON_AddStringToObject(ls, "label", res[li]->modes[lj].label);
+      cJSON_AddNumberToObject(ls, "real", res[li]->modes[lj].real);
+    }
+    cJSON_AddItemToObject(j, "least_stable", ls);
+    ab_cli_json_print(j);
+  } else {
+    for (int i = 0; i < n_rpm; i++) {
+      printf("%s: %.4g rpm (%.4g rad/s), mu %.3g, collective %.4f deg, %s\n", path, rpm[i], rpm[i] * 2.0 * AB_PI / 60.0,
+             mu, coll_used[i] / AB_DEG, ab_coupling_stab_method_name(res[i]->method));
+      printf("  %-28s %-5s %-8s %10s %9s %12s %9s\n", "mode", "blade", "frame", "freq [Hz]", "per rev", "real [1/s]",
+             "zeta");
+      for (int k = 0; k < res[i]->n; k++) {
+        const ab_coupling_stab_mode *m = &res[i]->modes[k];
+        printf("  %-28s %-5s %-8s %10.4f %9.4f %12.5g %9.4f%s\n", m->label, m->blade_label, m->frame, m->freq_hz,
+               m->per_rev, m->real, m->damping_ratio, m->unstable ? "  UNSTABLE" : "");
+      }
+    }
+    if (res[li]->n > 0)
+      printf("least stable: %s at %.4g rpm, real part %.5g 1/s%s\n", res[li]->modes[lj].label, rpm[li],
+             res[li]->modes[lj].real, res[li]->modes[lj].real > 0.0 ? " (unstable)" : "");
+  }
+cleanup:
+  if (res)
+    for (int i = 0; i < n_rpm; i++) ab_coupling_stab_result_destroy(&res[i]);
+  ab_free(res);
+  ab_free(coll_used);
+  free(rpm);
+  ab_input_model_destroy(&model);
+  return st == AB_OK ? 0 : ab_status_exit_code(st);
+}
