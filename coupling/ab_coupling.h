@@ -208,7 +208,7 @@ typedef enum ab_coupling_periodic_method {
 typedef struct ab_coupling_periodic_opts {
   int max_revs;    /* revolutions before giving up (default 200; fixed-point iteration) */
   double tol;      /* convergence: max change of the once-per-rev state relative to its scale: displacements on
-                      max |q|, rates on max(max |q'|, Omega max |q|), inflow states on max(|x|, 1e-6) (default 1e-8);
+                      max |q|, rates on max(max |q'|, Omega max |q|), inflow states on max(|x|, 1e-3 max |x|, 1e-6) (default 1e-8);
                       the Newton residual is measured the same way */
   int accelerate;  /* revolutions (default 4) after each of which a dynamic inflow state is reset to the
                       steady inflow of that revolution's mean loads (CT, CMx, CMy); 0 = none */
@@ -218,7 +218,7 @@ typedef struct ab_coupling_periodic_opts {
                       transients of lightly damped modes (with ABM4 only while the change exceeds 1000 tol) */
   ab_coupling_periodic_method method; /* default AUTO */
   int init_revs;      /* AUTO: fixed-point revolutions before Newton (default 2, with the inflow resets) */
-  int newton_max;     /* Newton iterations (default 10, at most AB_COUPLING_NEWTON_MAX) */
+  int newton_max;     /* Newton iterations (default 16, at most AB_COUPLING_NEWTON_MAX) */
   double fd_step;     /* relative forward-difference step of the monodromy (default 1e-6 of each state's scale) */
   int symmetric;      /* 1 (default): the 1/Nb-revolution map when the steps per revolution divide by Nb */
   int reuse_jacobian; /* 1: keep the rotor's last monodromy when it is of the same map and Omega, and recompute it

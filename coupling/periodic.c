@@ -14,14 +14,15 @@ void ab_coupling_periodic_opts_default(ab_coupling_periodic_opts *o) {
   o->extrapolate = 6;
   o->method = AB_COUPLING_PERIODIC_AUTO;
   o->init_revs = 2;
-  o->newton_max = 10;
+  o->newton_max = 16;
   o->fd_step = 1e-6;
   o->symmetric = 1;
   o->reuse_jacobian = 0;
 }
 
 /* Weights of the state components: displacements on max |q|, rates on max(max |q'|, Omega max |q|), inflow
- * states on max(|x|, 1e-6) (the periodic convergence measure). */
+ * states on max(|x|, 1e-3 max |x| over the inflow states, 1e-6) (the periodic convergence measure: a harmonic
+ * inflow state a thousand times below the leading one is measured on a thousandth of it, not on itself). */
 static void state_scales(const ab_coupling_rotor *r, const double *y, double *sq, double *sqd) {
   double a = 0.0, b = 0.0;
   for (int bl = 0; bl < r->nb; bl++)
@@ -35,9 +36,16 @@ static void state_scales(const ab_coupling_rotor *r, const double *y, double *sq
   *sqd = b > 0.0 ? b : 1.0;
 }
 
-static double weight(const ab_coupling_rotor *r, int i, const double *y, double sq, double sqd) {
+/* the floor of an inflow state's scale: 1e-3 of the largest inflow state, at least 1e-6 */
+static double inflow_floor(const ab_coupling_rotor *r, const double *y) {
+  double m = 0.0;
+  for (int i = 2 * r->n * r->nb; i < r->ny; i++) m = fmax(m, fabs(y[i]));
+  return fmax(1e-3 * m, 1e-6);
+}
+
+static double weight(const ab_coupling_rotor *r, int i, const double *y, double sq, double sqd, double xf) {
   const int nq = 2 * r->n * r->nb;
-  if (i >= nq) return 1.0 / (fabs(y[i]) > 1e-6 ? fabs(y[i]) : 1e-6);
+  if (i >= nq) return 1.0 / fmax(fabs(y[i]), xf);
   return (i / r->n) % 2 ? 1.0 / sqd : 1.0 / sq;
 }
 
@@ -48,11 +56,12 @@ static int rre(const ab_coupling_rotor *r, int K, const double *Y, double *y) {
   const int m = K + 1, ny = r->ny;
   double sq, sqd;
   state_scales(r, Y + (size_t)(K + 1) * (size_t)ny, &sq, &sqd);
+  const double xf = inflow_floor(r, Y + (size_t)(K + 1) * (size_t)ny);
   for (int a = 0; a < m; a++)
     for (int b = a; b < m; b++) {
       double sum = 0.0;
       for (int i = 0; i < ny; i++) {
-        const double w = weight(r, i, Y + (size_t)(K + 1) * (size_t)ny, sq, sqd);
+        const double w = weight(r, i, Y + (size_t)(K + 1) * (size_t)ny, sq, sqd, xf);
         const double ua = Y[(size_t)(a + 1) * ny + i] - Y[(size_t)a * ny + i];
         const double ub = Y[(size_t)(b + 1) * ny + i] - Y[(size_t)b * ny + i];
         sum += w * w * ua * ub;
@@ -188,8 +197,8 @@ static ab_status fixed_point(ab_ctx *ctx, ab_coupling_rotor *r, const ab_couplin
         dmax = fmax(dmax, fabs(r->y[iq] - r->yrev[iq]) / (smax_q > 0.0 ? smax_q : 1.0));
         dmax = fmax(dmax, fabs(r->y[iv] - r->yrev[iv]) / (smax_qd > 0.0 ? smax_qd : 1.0));
       }
-    for (int i = nq; i < r->ny; i++)
-      dmax = fmax(dmax, fabs(r->y[i] - r->yrev[i]) / (fabs(r->y[i]) > 1e-6 ? fabs(r->y[i]) : 1e-6));
+    const double xf = inflow_floor(r, r->y);
+    for (int i = nq; i < r->ny; i++) dmax = fmax(dmax, fabs(r->y[i] - r->yrev[i]) / fmax(fabs(r->y[i]), xf));
     change = dmax;
     if (change <= o.tol) break;
     /* with the multistep ABM4 and ETD only while far from the orbit: it restarts after each extrapolation, which
@@ -218,7 +227,8 @@ cleanup:
 static double wnorm(const ab_coupling_rotor *r, const double *y, const double *d) {
   double sq, sqd, m = 0.0;
   state_scales(r, y, &sq, &sqd);
-  for (int i = 0; i < r->ny; i++) m = fmax(m, fabs(d[i]) * weight(r, i, y, sq, sqd));
+  const double xf = inflow_floor(r, y);
+  for (int i = 0; i < r->ny; i++) m = fmax(m, fabs(d[i]) * weight(r, i, y, sq, sqd, xf));
   return m;
 }
 
@@ -389,18 +399,31 @@ ab_status ab_coupling_rotor_periodic(ab_ctx *ctx, ab_coupling_rotor *r, const ab
     AB_TRY(fixed_point(ctx, r, &o, n0, rev, &change));
     revs += rev->revs;
   }
-  if (change > o.tol && o.method != AB_COUPLING_PERIODIC_FIXED) {
+  /* Newton; when it stalls (AUTO), ten fixed-point revolutions from its best state (no inflow resets: they would
+   * undo its progress) let the rotor's own damping carry the state towards the orbit, then Newton again */
+  int tries = 0;
+  while (change > o.tol && o.method != AB_COUPLING_PERIODIC_FIXED && tries < 4) {
     int ok = 0;
-    AB_TRY(newton(ctx, r, &o, &info, &ok));
-    revs += info.revs;
-    change = info.change;
+    ab_coupling_rev ni;
+    memset(&ni, 0, sizeof ni);
+    AB_TRY(newton(ctx, r, &o, &ni, &ok));
+    tries++;
+    revs += ni.revs;
+    change = ni.change;
+    info.newton += ni.newton;
+    info.jacobians += ni.jacobians;
+    for (int k = 0; k < ni.n_res && info.n_res <= AB_COUPLING_NEWTON_MAX; k++) info.res[info.n_res++] = ni.res[k];
     if (ok) {
       AB_TRY(ab_coupling_rotor_rev(ctx, r, rev)); /* the averages over one revolution from the periodic state */
       revs += 1;
-    } else if (o.method == AB_COUPLING_PERIODIC_AUTO && revs < o.max_revs) {
-      AB_TRY(fixed_point(ctx, r, &o, o.max_revs - revs, rev, &change));
-      revs += rev->revs;
+      break;
     }
+    if (o.method != AB_COUPLING_PERIODIC_AUTO || revs >= o.max_revs) break;
+    ab_coupling_periodic_opts of = o;
+    of.accelerate = 0;
+    const int nf = tries < 4 ? 10 : o.max_revs - revs;
+    AB_TRY(fixed_point(ctx, r, &of, nf < o.max_revs - revs ? nf : o.max_revs - revs, rev, &change));
+    revs += rev->revs;
   }
   rev->revs = revs;
   rev->change = change;
