@@ -41,56 +41,134 @@ cleanup:
   return st;
 }
 
-/* Mode shapes versus radius in three panels (flap w, lag v, torsion phi), interpolated with the element shape
- * functions; each mode scaled so its dominant component (by kind) peaks at +1. */
+/* Plot samples: every node and n_in points inside each element (at least ~400 in all), in increasing radius. */
+static ab_status shape_samples(ab_ctx *ctx, const ab_beam *b, double **r_out, int *n_out) {
+  ab_status st = AB_OK;
+  const double *nr = ab_beam_node_r(b);
+  int ne = ab_beam_n_nodes(b) - 1, n_in = ne >= 400 ? 1 : 400 / ne, n = ne * (n_in + 1) + 1, k = 0;
+  double *r = NULL;
+  AB_ALLOC(r, n);
+  for (int e = 0; e < ne; e++)
+    for (int j = 0; j <= n_in; j++) r[k++] = nr[e] + (nr[e + 1] - nr[e]) * j / (n_in + 1);
+  r[k++] = nr[ne];
+  *r_out = r;
+  *n_out = n;
+  r = NULL;
+cleanup:
+  ab_free(r);
+  return st;
+}
+
+/* Mode k's flap w, lag v and torsion phi at the samples r (val: 3 x np). w and v are the element interpolation
+ * (C1); phi, only C0 in both elements (linear in timoshenko, quadratic in flt), gets nodal slopes recovered as the
+ * mean of the two elements' end slopes and, inside each element, the cubic Hermite correction that turns its end
+ * slopes into those: the nodal values and the element's own shape are kept, and the kinks at the nodes go. */
+static ab_status shape_values(ab_ctx *ctx, const ab_beam *b, const double *x, const double *r, int np, double *val,
+                              double *s_node, double *s_elem) {
+  ab_status st = AB_OK;
+  const double *nr = ab_beam_node_r(b);
+  int nn = ab_beam_n_nodes(b), e = 0;
+  double q[8], qa[8];
+  for (int i = 0; i + 1 < nn; i++) { /* one-sided slopes of phi at both ends of element i */
+    double h = nr[i + 1] - nr[i], d = 1e-6 * h;
+    AB_TRY(ab_beam_eval(ctx, b, x, nr[i], q));
+    AB_TRY(ab_beam_eval(ctx, b, x, nr[i] + d, qa));
+    s_elem[2 * i] = (qa[AB_BEAM_PHI] - q[AB_BEAM_PHI]) / d;
+    AB_TRY(ab_beam_eval(ctx, b, x, nr[i + 1], q));
+    AB_TRY(ab_beam_eval(ctx, b, x, nr[i + 1] - d, qa));
+    s_elem[2 * i + 1] = (q[AB_BEAM_PHI] - qa[AB_BEAM_PHI]) / d;
+  }
+  for (int i = 0; i < nn; i++)
+    s_node[i] = i == 0 ? s_elem[0] : i == nn - 1 ? s_elem[2 * i - 1] : 0.5 * (s_elem[2 * i - 1] + s_elem[2 * i]);
+  for (int i = 0; i < np; i++) {
+    double h, t;
+    while (e + 2 < nn && r[i] > nr[e + 1]) e++;
+    h = nr[e + 1] - nr[e];
+    t = (r[i] - nr[e]) / h;
+    AB_TRY(ab_beam_eval(ctx, b, x, r[i], q));
+    val[i] = q[AB_BEAM_W];
+    val[np + i] = q[AB_BEAM_V];
+    val[2 * np + i] = q[AB_BEAM_PHI] + h * (t * (1 - t) * (1 - t) * (s_node[e] - s_elem[2 * e]) -
+                                            t * t * (1 - t) * (s_node[e + 1] - s_elem[2 * e + 1]));
+  }
+cleanup:
+  return st;
+}
+
+/* Scale y[0..n) so its peak magnitude is exactly 1 with the peak positive; 0 if y is all zero. */
+static double scale_to_peak(int n, double *y) {
+  double big = 0, sgn = 1;
+  for (int i = 0; i < n; i++)
+    if (fabs(y[i]) > big) big = fabs(y[i]), sgn = y[i] >= 0 ? 1 : -1;
+  if (big > 0)
+    for (int i = 0; i < n; i++) y[i] *= sgn / big;
+  return big;
+}
+
+/* Mode shapes versus radius in three panels (flap w, lag v, torsion phi). In each panel a mode's curve is scaled so
+ * that its peak magnitude over the plotted samples is exactly 1; a component with less than AB_CLI_SHAPE_MIN_ENERGY
+ * of the mode's kinetic energy is left out of its panel (rounding noise scaled to 1 would look like a mode), and a
+ * secondary component's legend gives its energy share. Every mode keeps one colour and dash in all panels. */
+#define AB_CLI_SHAPE_MIN_ENERGY 1e-3
 static ab_status plot_shapes(ab_ctx *ctx, const ab_beam *b, const ab_modal_result *res, const char *path,
                              const char *title) {
   ab_status st = AB_OK;
-  const int np = 201, nm = res->n;
+  const int nm = res->n, nn = ab_beam_n_nodes(b);
   const double *nr = ab_beam_node_r(b);
-  double r0 = nr[0], r1 = nr[ab_beam_n_nodes(b) - 1];
-  double *r = NULL, *val = NULL;
+  int np = 0, ns[3] = {0, 0, 0};
+  double *r = NULL, *val = NULL, *s_node = NULL, *s_elem = NULL;
   ab_plot_series *se = NULL;
-  char ttl[512];
-  static const int slot[3] = {AB_BEAM_W, AB_BEAM_V, AB_BEAM_PHI};
-  AB_ALLOC(r, np);
+  char(*leg)[64] = NULL;
+  char ttl[512], hz[32];
+  /* fixed margins: the three panels share one radius axis whatever their legends' widths */
+  const char *margins = "set lmargin at screen 0.08\nset rmargin at screen 0.73";
+  static const ab_beam_kind kind[3] = {AB_BEAM_KIND_FLAP, AB_BEAM_KIND_LAG, AB_BEAM_KIND_TORSION};
+  static const char *kname[3] = {"flap", "lag", "torsion"};
+  AB_TRY(shape_samples(ctx, b, &r, &np));
   AB_ALLOC(val, (size_t)3 * nm * np);
+  AB_ALLOC(s_node, nn);
+  AB_ALLOC(s_elem, 2 * nn);
   AB_ALLOC(se, (size_t)3 * nm);
-  for (int i = 0; i < np; i++) r[i] = r0 + (r1 - r0) * i / (np - 1);
+  AB_ALLOC(leg, (size_t)3 * nm);
   for (int k = 0; k < nm; k++) {
-    const double *x = res->shape + (size_t)k * res->n_dof;
-    int dom = res->kind[k] == AB_BEAM_KIND_LAG ? 1 : res->kind[k] == AB_BEAM_KIND_TORSION ? 2 : 0;
-    double big = 0, sgn = 1;
-    for (int i = 0; i < np; i++) {
-      double q[8];
-      AB_TRY(ab_beam_eval(ctx, b, x, r[i], q));
-      for (int c = 0; c < 3; c++) val[((size_t)c * nm + k) * np + i] = q[slot[c]];
-      if (fabs(q[slot[dom]]) > big) big = fabs(q[slot[dom]]), sgn = q[slot[dom]] >= 0 ? 1 : -1;
-    }
-    if (big > 0)
-      for (int c = 0; c < 3; c++)
-        for (int i = 0; i < np; i++) val[((size_t)c * nm + k) * np + i] *= sgn / big;
+    double *v = val + (size_t)3 * k * np;
+    const double *en = res->energy + (size_t)k * AB_BEAM_NKIND;
+    AB_TRY(shape_values(ctx, b, res->shape + (size_t)k * res->n_dof, r, np, v, s_node, s_elem));
     for (int c = 0; c < 3; c++) {
-      ab_plot_series *e = &se[(size_t)c * nm + k];
-      e->title = res->label[k];
+      ab_plot_series *e;
+      if (en[kind[c]] < AB_CLI_SHAPE_MIN_ENERGY || scale_to_peak(np, v + (size_t)c * np) == 0) continue;
+      e = &se[(size_t)c * nm + ns[c]++];
+      snprintf(hz, sizeof hz, "%#.3g", res->omega[k] / (2 * AB_PI));
+      if (hz[strlen(hz) - 1] == '.') hz[strlen(hz) - 1] = 0; /* 3 digits: "54.0", "107" */
+      if (res->kind[k] == kind[c])
+        snprintf(leg[(size_t)c * nm + k], sizeof leg[0], "%s %s Hz", res->label[k], hz);
+      else
+        snprintf(leg[(size_t)c * nm + k], sizeof leg[0], "%s %s Hz (%.2g %% %s)", res->label[k], hz, 100 * en[kind[c]],
+                 kname[c]);
+      e->title = leg[(size_t)c * nm + k];
       e->n = np;
       e->x = r;
-      e->y = val + ((size_t)c * nm + k) * np;
+      e->y = v + (size_t)c * np;
       e->style = AB_PLOT_LINES;
+      ab_cli_plot_series_look(k, e);
     }
   }
-  snprintf(ttl, sizeof ttl, "Mode shapes: %s (each mode scaled so its dominant component peaks at 1)", title);
+  snprintf(ttl, sizeof ttl, "Mode shapes: %s (each curve scaled to peak magnitude 1)", title);
   {
     ab_plot pan[3] = {
-        {path, "flap w", "radius [m]", "flap w [-]", r0, r1, 0, 0, NULL, nm, se},
-        {path, "lag v", "radius [m]", "lag v [-]", r0, r1, 0, 0, NULL, nm, se + nm},
-        {path, "torsion phi", "radius [m]", "elastic twist phi [-]", r0, r1, 0, 0, NULL, nm, se + 2 * nm}};
+        {path, "flap w", "radius [m]", "flap w [-]", nr[0], nr[nn - 1], -1.05, 1.05, margins, ns[0], se},
+        {path, "lag v", "radius [m]", "lag v [-]", nr[0], nr[nn - 1], -1.05, 1.05, margins, ns[1], se + nm},
+        {path, "torsion phi", "radius [m]", "elastic twist phi [-]", nr[0], nr[nn - 1], -1.05, 1.05, margins, ns[2],
+         se + 2 * nm}};
     AB_TRY(ab_cli_plot_panels(ctx, path, ttl, 3, pan));
   }
 cleanup:
   ab_free(r);
   ab_free(val);
+  ab_free(s_node);
+  ab_free(s_elem);
   ab_free(se);
+  ab_free(leg);
   return st;
 }
 

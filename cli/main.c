@@ -4,6 +4,7 @@
  *   aeroblade <command> MODEL [options]      (../shared/spec/cli.md)
  * Exit status: 0 success; 1 bad input or usage; 2 numerical failure; 3 internal error. */
 #define _POSIX_C_SOURCE 200809L
+#include <cjson/cJSON.h>
 #include <errno.h>
 #include <limits.h>
 #include <math.h>
@@ -12,8 +13,6 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <unistd.h>
-
-#include <cjson/cJSON.h>
 
 #include "cli/cli.h"
 
@@ -29,7 +28,9 @@ static const command commands[] = {
     {"modes", ab_cli_modes,
      "aeroblade modes MODEL [--rpm X | --omega X] [--modes N] [--element timoshenko|flt] [--elements N] [--H X]\n"
      "                      [--coriolis] [--shapes FILE.csv] [--plot FILE.png|.svg|.pdf] [--dump-matrices DIR]\n"
-     "                      [--method arpack|dense] [--json]",
+     "                      [--method arpack|dense] [--json]\n"
+     "  --plot: flap w, lag v and torsion phi against radius, each curve scaled to peak magnitude 1, the legend\n"
+     "  giving label and frequency (and the energy share of a secondary component)",
      "rotating natural frequencies and mode shapes", 0},
     {"fan", ab_cli_fan,
      "aeroblade fan MODEL --rpm FROM:TO:N [--modes N] [--element timoshenko|flt] [--elements N] [--H X]\n"

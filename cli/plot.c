@@ -5,14 +5,14 @@
  * to a temporary name and renamed onto the target only when gnuplot succeeded (never a half-written
  * file). Terminal by extension: .png (pngcairo), .svg, .pdf (pdfcairo). */
 #define _POSIX_C_SOURCE 200809L
+#include "cli/plot.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
-
-#include "cli/plot.h"
 
 #ifndef AB_GNUPLOT_PATH
 #define AB_GNUPLOT_PATH "gnuplot"
@@ -84,18 +84,31 @@ static void emit_panel(FILE *g, const ab_plot *p, int panel) {
     }
     fprintf(g, "EOD\n");
   }
+  if (p->n_series == 0) { /* an empty panel keeps its axes and says so */
+    fprintf(g, "set label 'nothing to show' at graph 0.5, graph 0.5 center\nplot NaN notitle\n");
+    return;
+  }
   fprintf(g, "plot ");
   for (int s = 0; s < p->n_series; s++) {
     const ab_plot_series *se = &p->series[s];
     const char *with;
     switch (se->style) {
-      case AB_PLOT_POINTS: with = "points pt 7 ps 0.8"; break;
-      case AB_PLOT_LINESPOINTS: with = "linespoints pt 7 ps 0.6 lw 2"; break;
-      case AB_PLOT_DASHED: with = "lines dt 2 lw 1 lc rgb '#808080'"; break;
-      default: with = "lines lw 2"; break;
+      case AB_PLOT_POINTS:
+        with = "points pt 7 ps 0.8";
+        break;
+      case AB_PLOT_LINESPOINTS:
+        with = "linespoints pt 7 ps 0.6 lw 2";
+        break;
+      case AB_PLOT_DASHED:
+        with = "lines dt 2 lw 1 lc rgb '#808080'";
+        break;
+      default:
+        with = "lines lw 2";
+        break;
     }
     fprintf(g, "%s$p%dd%d using 1:2 with %s ", s ? ", " : "", panel, s, with);
     if (se->dash > 0 && se->style != AB_PLOT_DASHED) fprintf(g, "dt %d ", se->dash);
+    if (se->color > 0 && se->style != AB_PLOT_DASHED) fprintf(g, "lc %d ", se->color);
     if (se->title && se->title[0]) {
       fprintf(g, "title ");
       quoted(g, se->title);
@@ -104,6 +117,24 @@ static void emit_panel(FILE *g, const ab_plot *p, int panel) {
     }
   }
   fprintf(g, "\n");
+}
+
+/* The whole gnuplot script of a picture written to out. */
+static void emit_script(FILE *g, const char *term, const char *out, const char *title, int n_panels,
+                        const ab_plot *panels) {
+  fprintf(g, "set terminal %s\nset output ", term);
+  quoted(g, out);
+  fprintf(g, "\nset encoding utf8\nset grid lc rgb '#d0d0d0'\nset key outside right top box opaque\n");
+  /* gnuplot's fifth line colour is a yellow (#f0e442) hard to see on white: a dark brown in its place */
+  fprintf(g, "set linetype 5 lc rgb '#8c510a'\n");
+  if (n_panels > 1) {
+    fprintf(g, "set multiplot layout %d,1 title ", n_panels);
+    quoted(g, title ? title : "");
+    fprintf(g, " noenhanced\n");
+  }
+  for (int k = 0; k < n_panels; k++) emit_panel(g, &panels[k], k);
+  if (n_panels > 1) fprintf(g, "unset multiplot\n");
+  fprintf(g, "set output\n");
 }
 
 ab_status ab_cli_plot_panels(ab_ctx *ctx, const char *path, const char *title, int n_panels, const ab_plot *panels) {
@@ -132,19 +163,15 @@ ab_status ab_cli_plot_panels(ab_ctx *ctx, const char *path, const char *title, i
     remove(tmp);
     return AB_ERR(ctx, AB_E_IO, "cannot run gnuplot to draw %s (apt-get install gnuplot-nox)", path);
   }
-  fprintf(g, "set terminal %s\nset output ", term);
-  quoted(g, tmp);
-  fprintf(g, "\nset encoding utf8\nset grid lc rgb '#d0d0d0'\nset key outside right top box opaque\n");
-  /* gnuplot's fifth line colour is a yellow (#f0e442) hard to see on white: a dark brown in its place */
-  fprintf(g, "set linetype 5 lc rgb '#8c510a'\n");
-  if (n_panels > 1) {
-    fprintf(g, "set multiplot layout %d,1 title ", n_panels);
-    quoted(g, title ? title : "");
-    fprintf(g, " noenhanced\n");
+  emit_script(g, term, tmp, title, n_panels, panels);
+  {
+    const char *keep = getenv("AEROBLADE_PLOT_SCRIPT"); /* a copy of the script, to edit the picture or test it */
+    FILE *kf = keep && keep[0] ? fopen(keep, "w") : NULL;
+    if (kf) {
+      emit_script(kf, term, path, title, n_panels, panels);
+      fclose(kf);
+    }
   }
-  for (int k = 0; k < n_panels; k++) emit_panel(g, &panels[k], k);
-  if (n_panels > 1) fprintf(g, "unset multiplot\n");
-  fprintf(g, "set output\n");
   rc = pclose(g);
   g = NULL;
   {
@@ -161,8 +188,8 @@ ab_status ab_cli_plot_panels(ab_ctx *ctx, const char *path, const char *title, i
   }
   if (rc != 0 || stat(tmp, &sb) != 0 || sb.st_size == 0) {
     remove(tmp);
-    return AB_ERR(ctx, AB_E_IO, "gnuplot failed to draw %s (exit status %d)%s", path, WIFEXITED(rc) ? WEXITSTATUS(rc) : rc,
-                  msg);
+    return AB_ERR(ctx, AB_E_IO, "gnuplot failed to draw %s (exit status %d)%s", path,
+                  WIFEXITED(rc) ? WEXITSTATUS(rc) : rc, msg);
   }
   if (!picture_complete(tmp, ext)) {
     remove(tmp);
@@ -171,6 +198,11 @@ ab_status ab_cli_plot_panels(ab_ctx *ctx, const char *path, const char *title, i
   AB_TRY(ab_atomic_rename(ctx, tmp, path));
 cleanup:
   return st;
+}
+
+void ab_cli_plot_series_look(int k, ab_plot_series *se) {
+  se->color = k % 8 + 1;
+  se->dash = k / 8 % 5 + 1; /* gnuplot's dash types 1..5: solid, dashed, dotted, dash-dot, dash-dot-dot */
 }
 
 ab_status ab_cli_plot(ab_ctx *ctx, const ab_plot *p) { return ab_cli_plot_panels(ctx, p->path, p->title, 1, p); }

@@ -157,6 +157,55 @@ check(rc == 1 and err.strip() == "aeroblade: error: --out: cannot create directo
 rc, out, err = run("trim", ex("ghm.yaml"), "--ct", "0.006", "--out", os.path.join(outroot, "trim"))
 check(rc == 0 and not os.path.exists(os.path.join(outroot, "trim")), "trim writes no file: its --out is not created")
 
+# --- modes --plot (issue 18): every curve peaks at exactly 1, every mode its own colour+dash in every panel, the legend
+# carries the frequency, torsion smooth (no kinks at the nodes). The picture's gnuplot script is kept through
+# AEROBLADE_PLOT_SCRIPT and its datablocks read back.
+import re
+def plot_script(args, png):
+    script = os.path.join(A.work, os.path.basename(png) + ".gp")
+    for f in (png, script):
+        if os.path.exists(f):
+            os.remove(f)
+    p = subprocess.run([A.cli] + list(args) + ["--plot", png], capture_output=True, text=True, timeout=300,
+                       env=dict(os.environ, AEROBLADE_PLOT_SCRIPT=script))
+    txt = open(script).read() if os.path.exists(script) else ""
+    blocks = {m.group(1): [tuple(map(float, l.split())) for l in m.group(2).strip().splitlines()]
+              for m in re.finditer(r"^\$(p\d+d\d+) << EOD\n(.*?)^EOD", txt, re.S | re.M)}
+    looks = re.findall(r"\$(p\d+d\d+) using 1:2 with lines lw 2 dt (\d+) lc (\d+) title \"([^\"]*)\"", txt)
+    return p, blocks, looks
+for model in ("bo105.yaml", "nrel5mw.yaml"):
+    png = os.path.join(A.work, "shapes_" + model.replace(".yaml", ".png"))
+    p, blocks, looks = plot_script(("modes", ex(model), "--modes", "10", "--json"), png)
+    check(p.returncode == 0 and os.path.isfile(png) and os.path.getsize(png) > 30000,
+          "modes %s --plot: a PNG of plausible size (exit %d, %d bytes)" % (model, p.returncode,
+                                                                          os.path.getsize(png) if os.path.isfile(png) else 0))
+    if p.returncode != 0:
+        continue
+    modes = json.loads(p.stdout)["modes"]
+    peaks = [max(abs(y) for _, y in d) for d in blocks.values()]
+    check(len(blocks) >= 10 and all(abs(pk - 1) <= 1e-15 for pk in peaks),
+          "%s: every plotted curve peaks at magnitude 1 (%d curves, peaks %g..%g)" % (model, len(blocks), min(peaks), max(peaks)))
+    look = {}
+    for _, dt, lc, title in looks:
+        look.setdefault(title.split()[0], set()).add((dt, lc))
+    check(len(look) == 10 and all(len(v) == 1 for v in look.values()) and len({next(iter(v)) for v in look.values()}) == 10,
+          "%s: 10 modes, each one colour+dash in all panels, all distinct: %s" % (model, look))
+    legend_ok = all(re.match(r"%s %s Hz( \(|$)" % (m["label"], re.escape(("%#.3g" % m["freq_hz"]).rstrip("."))), t)
+                    for m in modes for _, _, _, t in looks if t.split()[0] == m["label"])
+    check(legend_ok, "%s: legends name label and frequency (%s)" % (model, [t for _, _, _, t in looks][:4]))
+    # torsion panel (p2): the largest slope jump between sample intervals, against the same curve taken linear between
+    # the nodes (what the elements' C0 phi draws): a kink at every node gave a ratio 1 (BO-105 3T: 0.197), now 0.03/0.197
+    ne = json.loads(p.stdout)["elements"]
+    step = (400 // ne if ne < 400 else 1) + 1  # the samples: every node and 400 / elements points inside each element
+    for k, d in blocks.items():
+        if not k.startswith("p2"):
+            continue
+        sl = lambda q: [(q[i + 1][1] - q[i][1]) / (q[i + 1][0] - q[i][0]) for i in range(len(q) - 1)]
+        jump = lambda s: max(abs(s[i + 1] - s[i]) for i in range(len(s) - 1)) / max(map(abs, s))
+        j_new, j_lin = jump(sl(d)), jump(sl(d[::step]))
+        check(j_new < 0.3 * j_lin, "%s torsion %s smooth: slope jump %.3g vs %.3g linear between nodes" % (model, k, j_new, j_lin))
+    os.remove(png)
+
 # --- bad-input catalogue: every case exits 1 with exactly its located messages and no numbers -------------------
 # tests/input/invalid/NN_what.yaml + NN_what.expect (one expected message per line, as the user sees them; an optional first
 # line "# status AB_E_..." names the library status, all of them input-class: exit 1). Run from the catalogue directory, as
