@@ -2,12 +2,11 @@
  * Southwell coefficients, crossings with the per-rev lines, optional plot.
  * SPDX-License-Identifier: GPL-2.0-or-later */
 #define _POSIX_C_SOURCE 200809L
+#include <cjson/cJSON.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-
-#include <cjson/cJSON.h>
 
 #include "beam/ab_beam.h"
 #include "cli/cli.h"
@@ -74,28 +73,59 @@ static ab_status fan_plot(ab_ctx *ctx, const ab_modal_sweep *sw, const char *pat
     size_t k = 0;
     double ytop = per_rev_axis ? fmin(1.08 * ymax, max_per_rev + 0.5) : 1.08 * ymax;
     if (Omega_op > 0)
-      k += (size_t)snprintf(extra + k, sizeof extra - k,
-                            "set arrow from %.10g, graph 0 to %.10g, graph 1 nohead dt 3 lw 2 lc rgb '#c00000' front\n"
-                            "set label 'operating %.4g rpm' at %.10g, graph 0.97 right offset -0.5,0 tc rgb '#c00000' front\n",
-                            Omega_op / AB_RPM, Omega_op / AB_RPM, Omega_op / AB_RPM, Omega_op / AB_RPM);
-    for (int r = 1; r <= max_per_rev && k < sizeof extra - 200; r++) { /* name each n/rev line where it leaves the plot */
-      double xe = x[np - 1], ye = per_rev_axis ? r : r * sw->Omega[np - 1] / (2 * AB_PI);
+      k += (size_t)snprintf(
+          extra + k, sizeof extra - k,
+          "set arrow from %.10g, graph 0 to %.10g, graph 1 nohead dt 3 lw 2 lc rgb '#c00000' front\n"
+          "set label 'operating %.4g rpm' at %.10g, graph 0.97 right offset -0.5,0 tc rgb '#c00000' front\n",
+          Omega_op / AB_RPM, Omega_op / AB_RPM, Omega_op / AB_RPM, Omega_op / AB_RPM);
+    /* name each n/rev line where it leaves the plot: through the top, along the line just above the box; through the
+     * right edge, just outside the box below the key, the labels pushed apart to a text line each (a leader from the
+     * line's end when pushed), and inside the box at the right edge where the key takes the margin */
+    double yl[64], prev = -1;
+    int rr[64], nl = 0;
+    const double gap = 0.035, key_bottom = 1 - 0.028 * (nb + 2);
+    for (int r = 1; r <= max_per_rev && r <= 64; r++) {
+      double ye = per_rev_axis ? r : r * sw->Omega[np - 1] / (2 * AB_PI);
       if (ye > ytop) {
         if (per_rev_axis) continue;
-        xe = ytop * 2 * AB_PI / r / AB_RPM;
-        ye = ytop;
-        k += (size_t)snprintf(extra + k, sizeof extra - k, "set label '%d/rev' at %.10g, %.10g center offset 0,0.6 tc rgb '#606060'\n",
-                              r, xe, ye);
+        k += (size_t)snprintf(extra + k, sizeof extra - k,
+                              "set label '%d/rev' at %.10g, %.10g center offset 0,0.6 tc rgb '#606060'\n", r,
+                              ytop * 2 * AB_PI / r / AB_RPM, ytop);
       } else {
-        k += (size_t)snprintf(extra + k, sizeof extra - k, "set label '%d/rev' at %.10g, %.10g right offset -0.4,0.6 tc rgb '#606060'\n",
-                              r, xe, ye);
+        rr[nl] = r;
+        yl[nl] = fmax(ye / ytop, prev + gap);
+        prev = yl[nl++];
       }
+    }
+    for (int i = nl - 1; i >= 0; i--) /* the highest below the top, the others below it */
+      if (yl[i] > (i == nl - 1 ? 1.0 : yl[i + 1] - gap)) yl[i] = i == nl - 1 ? 1.0 : yl[i + 1] - gap;
+    for (int i = 0; i < nl && k < sizeof extra - 400; i++) {
+      double yt = (per_rev_axis ? rr[i] : rr[i] * sw->Omega[np - 1] / (2 * AB_PI)) / ytop;
+      if (yl[i] > key_bottom) {
+        k += (size_t)snprintf(
+            extra + k, sizeof extra - k,
+            "set label '%d/rev' at graph 0.995, graph %.6g right offset 0,0.6 tc rgb '#606060' front\n", rr[i], yt);
+        continue;
+      }
+      k += (size_t)snprintf(extra + k, sizeof extra - k,
+                            "set label '%d/rev' at graph 1.025, graph %.6g left tc rgb '#606060'\n"
+                            "set arrow from graph 1, graph %.6g to graph 1.02, graph %.6g nohead lc rgb '#a0a0a0'\n",
+                            rr[i], yl[i], yt, yl[i]);
     }
   }
   snprintf(ttl, sizeof ttl, "Fan diagram: %s", title);
   {
-    ab_plot p = {path, ttl, "rotor speed [rpm]", per_rev_axis ? "frequency [per rev]" : "frequency [Hz]",
-                 x[0], x[np - 1], 0, 1.08 * ymax, extra, ns, se};
+    ab_plot p = {path,
+                 ttl,
+                 "rotor speed [rpm]",
+                 per_rev_axis ? "frequency [per rev]" : "frequency [Hz]",
+                 x[0],
+                 x[np - 1],
+                 0,
+                 1.08 * ymax,
+                 extra,
+                 ns,
+                 se};
     if (per_rev_axis) p.ymax = fmin(1.08 * ymax, max_per_rev + 0.5);
     AB_TRY(ab_cli_plot(ctx, &p));
   }
@@ -176,6 +206,7 @@ int ab_cli_fan(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
     cJSON_AddNumberToObject(o, "dofs", ab_beam_n_dof(beam));
     cJSON_AddNumberToObject(o, "stiffness_factor", so.H);
     cJSON_AddNumberToObject(o, "operating_speed", model->rotor.omega);
+    cJSON_AddBoolToObject(o, "per_rev_axis", per_rev_axis);
     for (int i = 0; i < np; i++) {
       cJSON *p = cJSON_CreateObject(), *ms = cJSON_CreateArray();
       int order[256], no = nb < 256 ? nb : 256;
@@ -242,15 +273,23 @@ int ab_cli_fan(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
     int iop = -1;
     for (int i = 0; i < np; i++)
       if (iop < 0 || fabs(sw->Omega[i] - op) < fabs(sw->Omega[iop] - op)) iop = i;
-    printf("%s\nfan diagram: %s element, %d elements, H = %g; frequencies in Hz (* = nearest the operating %.4g rpm)\n\n",
+    printf("%s\nfan diagram: %s element, %d elements, H = %g; frequencies %s (* = nearest the operating %.4g rpm)\n\n",
            model->name && model->name[0] ? model->name : path, ab_beam_element_name(ab_beam_element_type(beam)),
-           ab_beam_n_elements(beam), so.H, op / AB_RPM);
+           ab_beam_n_elements(beam), so.H, per_rev_axis ? "per rev (omega / rotor speed)" : "in Hz", op / AB_RPM);
     printf("     rpm  ");
     for (int b = 0; b < nb; b++) printf(" %9s", sw->label[b]);
     printf("\n");
     for (int i = 0; i < np; i++) {
       printf("%c%8.2f  ", i == iop && op > 0 ? '*' : ' ', sw->Omega[i] / AB_RPM);
-      for (int b = 0; b < nb; b++) printf(" %9.4f", sw->omega[(size_t)i * nb + b] / (2 * AB_PI));
+      for (int b = 0; b < nb; b++) {
+        double w = sw->omega[(size_t)i * nb + b];
+        if (!per_rev_axis)
+          printf(" %9.4f", w / (2 * AB_PI));
+        else if (sw->Omega[i] > 0)
+          printf(" %9.4f", w / sw->Omega[i]);
+        else
+          printf(" %9s", "-"); /* no per-rev value at rest */
+      }
       printf("\n");
     }
     printf("\nSouthwell coefficients (omega^2 = omega_0^2 + K Omega^2, low-speed fit):\n ");
@@ -263,8 +302,8 @@ int ab_cli_fan(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
     printf("\n\ncrossings with the per-rev lines (resonance candidates):\n");
     if (sw->n_crossings == 0) printf("  none in this range\n");
     for (int k = 0; k < sw->n_crossings; k++)
-      printf("  %-4s x %d/rev at %8.2f rpm (%.4g rad/s)\n", sw->label[sw->crossings[k].branch], sw->crossings[k].per_rev,
-             sw->crossings[k].Omega / AB_RPM, sw->crossings[k].Omega);
+      printf("  %-4s x %d/rev at %8.2f rpm (%.4g rad/s)\n", sw->label[sw->crossings[k].branch],
+             sw->crossings[k].per_rev, sw->crossings[k].Omega / AB_RPM, sw->crossings[k].Omega);
     printf("\nsweep: %d points in %.3g s (first point %.3g s)\n", np, sw->seconds_total, sw->seconds_first);
     if (plot) printf("plot written to %s\n", ab_cli_out_path(c, plot, buf, sizeof buf));
   }

@@ -34,7 +34,8 @@ static const command commands[] = {
      "rotating natural frequencies and mode shapes", 0},
     {"fan", ab_cli_fan,
      "aeroblade fan MODEL --rpm FROM:TO:N [--modes N] [--element timoshenko|flt] [--elements N] [--H X]\n"
-     "                    [--plot FILE.png|.svg|.pdf] [--per-rev] [--json]",
+     "                    [--plot FILE.png|.svg|.pdf] [--per-rev] [--json]\n"
+     "  --per-rev: frequencies as omega / rotor speed, in the table and on the plot's axis",
      "fan (Campbell) diagram: frequencies over a rotor-speed sweep, MAC-tracked branches, per-rev crossings", 0},
     {"hstudy", ab_cli_hstudy,
      "aeroblade hstudy MODEL --H 0.5,0.75,1,1.5,2|FROM:TO:N [--rpm X] [--modes N] [--H-flap X] [--H-lag X]\n"

@@ -95,6 +95,36 @@ check(rc == 0 and os.path.exists(svg) and "<svg" in open(svg).read(2000), "fan S
 pdf = os.path.join(A.work, "fan.pdf")
 rc, out, err = run("fan", beam, "--omega", "0:12:7", "--modes", "4", "--plot", pdf, "--quiet")
 check(rc == 0 and os.path.exists(pdf) and open(pdf, "rb").read(5) == b"%PDF-", "fan PDF written")
+# NREL 5-MW fan (issue 18): the eight n/rev lines all end on the right edge within the lowest fifth of the plot; each is
+# named once, just outside the box (graph x 1.025), the labels at least a text line (0.035 of the height) apart and
+# inside the height, each with a leader from its line's end (read back from the gnuplot script, AEROBLADE_PLOT_SCRIPT)
+import re
+nrel = os.path.join(A.examples, "nrel5mw.yaml")
+fnp, gp = os.path.join(A.work, "fan_nrel.png"), os.path.join(A.work, "fan_nrel.gp")
+p = subprocess.run([A.cli, "fan", nrel, "--rpm", "0:15:16", "--plot", fnp, "--quiet"], capture_output=True, text=True,
+                   timeout=600, env=dict(os.environ, AEROBLADE_PLOT_SCRIPT=gp))
+txt = open(gp).read() if p.returncode == 0 else ""
+lab = re.findall(r"set label '(\d+)/rev' at graph ([-\d.e]+), graph ([-\d.e]+) left", txt)
+ys = sorted(float(y) for _, _, y in lab)
+check(p.returncode == 0 and png_ok(fnp), "NREL fan PNG written")
+check(sorted(int(n) for n, _, _ in lab) == list(range(1, 9)) and all(float(x) == 1.025 for _, x, _ in lab),
+      "NREL fan: 1..8/rev each labelled once at the right edge outside the box: %s" % lab)
+check(ys and ys[0] >= 0 and ys[-1] <= 1 and all(b - a >= 0.035 - 1e-5 for a, b in zip(ys, ys[1:])),
+      "NREL fan: right-edge labels a text line apart: %s" % ys)
+check(txt.count("to graph 1.02, graph") == 8, "NREL fan: a leader per label")
+# --per-rev changes the text table too: the rows are omega / Omega (the JSON's per_rev), "-" at rest
+rc, out, err = run("fan", nrel, "--rpm", "0:15:4", "--per-rev", "--quiet")
+rcj, outj, _ = run("fan", nrel, "--rpm", "0:15:4", "--json", "--quiet")
+if rc == 0 and rcj == 0:
+    rows = [l.split() for l in out.splitlines() if re.match(r"^[ *]\s*\d+\.\d\d\s", l)]
+    br = json.loads(outj)["branches"]
+    check("frequencies per rev" in out and len(rows) == 4 and rows[0][1:] == ["-"] * len(br),
+          "fan --per-rev table: per-rev header, '-' at rest (%s)" % (rows[:1],))
+    worst = max(abs(float(rows[i][-len(br) + b]) - br[b]["per_rev"][i]) for i in (1, 2, 3) for b in range(len(br)))
+    check(worst <= 5e-5, "fan --per-rev table = JSON per_rev to the 4 printed decimals (worst %.2g)" % worst)
+for f in (fnp, gp):
+    if os.path.exists(f):
+        os.remove(f)
 msp = os.path.join(A.work, "shapes.png")
 rc, out, err = run("modes", os.path.join(A.examples, "nrel5mw.yaml"), "--modes", "6", "--plot", msp)
 check(rc == 0 and png_ok(msp), "mode-shape PNG (three panels) written")
