@@ -14,11 +14,11 @@
 #include "core/ab_core.h"
 
 typedef struct ab_cli_common {
-  int json;            /* --json */
-  int quiet;           /* --quiet */
-  const char *out_dir; /* --out DIR (NULL = current directory) */
-  const char *dump_dir;/* --dump-matrices DIR */
-  int progress;        /* progress on stderr allowed (stderr is a terminal and not --quiet) */
+  int json;             /* --json */
+  int quiet;            /* --quiet */
+  const char *out_dir;  /* --out DIR (NULL = current directory) */
+  const char *dump_dir; /* --dump-matrices DIR */
+  int progress;         /* progress on stderr allowed (stderr is a terminal and not --quiet) */
 } ab_cli_common;
 
 /* Option access over argv (after the subcommand): options may appear anywhere; positional
@@ -50,6 +50,8 @@ int ab_cli_unused(ab_ctx *ctx, ab_cli_args *a);
 /* mkdir -p: create dir and any missing parents (an existing directory is fine). AB_E_IO with
  * "<what>: cannot create directory DIR: <reason>" when a part exists as a file or cannot be made. */
 ab_status ab_cli_mkdir_p(ab_ctx *ctx, const char *what, const char *dir);
+/* Announce a file just written: "wrote PATH" on stderr, unless --quiet (every command, every file). */
+void ab_cli_wrote(const ab_cli_common *c, const char *path);
 /* Join --out DIR and a file name into buf. */
 const char *ab_cli_out_path(const ab_cli_common *c, const char *name, char *buf, size_t n);
 

@@ -58,6 +58,8 @@ int ab_cli_convert(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
   AB_TRY(ab_input_model_write(ctx, m, dir, stem));
   snprintf(yaml, sizeof yaml, "%s/%s.yaml", dir, stem);
   snprintf(csv, sizeof csv, "%s/%s_sections.csv", dir, stem);
+  ab_cli_wrote(c, yaml);
+  ab_cli_wrote(c, csv);
   if (c->json) {
     cJSON *o = cJSON_CreateObject();
     if (!o || !cJSON_AddStringToObject(o, "command", "convert") || !cJSON_AddStringToObject(o, "model", path) ||

@@ -43,6 +43,7 @@ int ab_cli_export(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
   AB_TRY(ab_input_model_read(ctx, path, &model));
   const char *out = ab_cli_out_path(c, file, buf, sizeof buf);
   AB_TRY(ab_coupling_export_write(ctx, model, &eo, out, &info));
+  ab_cli_wrote(c, out);
   {
     const int n = info.modes;
     if (c->json) {

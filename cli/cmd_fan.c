@@ -194,6 +194,7 @@ int ab_cli_fan(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
     const char *pp = ab_cli_out_path(c, plot, buf, sizeof buf);
     AB_TRY(fan_plot(ctx, sw, pp, model->name && model->name[0] ? model->name : path, model->rotor.omega, per_rev_axis,
                     swo.max_per_rev));
+    ab_cli_wrote(c, pp);
   }
 
   if (c->json) {

@@ -3,18 +3,17 @@
  * Per-direction factors (--H-flap, --H-lag, --H-torsion, --H-axial) and --mass-factor rebuild the blade once.
  * SPDX-License-Identifier: GPL-2.0-or-later */
 #define _POSIX_C_SOURCE 200809L
+#include <cjson/cJSON.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include <cjson/cJSON.h>
-
 #include "beam/ab_beam.h"
-#include "coupling/ab_coupling.h"
 #include "cli/cli.h"
 #include "cli/plot.h"
 #include "cli/struct_common.h"
+#include "coupling/ab_coupling.h"
 #include "input/ab_input.h"
 #include "modal/ab_modal.h"
 
@@ -60,8 +59,9 @@ static ab_status hstudy_plot(ab_ctx *ctx, const ab_modal_sweep *sw, const char *
   }
   snprintf(ttl, sizeof ttl, "Stiffness-factor study: %s (%.4g rpm)", title, Omega / AB_RPM);
   {
-    ab_plot p = {path, ttl, "stiffness factor H [-]", Omega > 0 ? "frequency [per rev]" : "frequency [Hz]", 0, 0, 0, 0,
-                 NULL, nb, se};
+    ab_plot p = {
+        path, ttl, "stiffness factor H [-]", Omega > 0 ? "frequency [per rev]" : "frequency [Hz]", 0, 0, 0, 0, NULL,
+        nb,   se};
     AB_TRY(ab_cli_plot(ctx, &p));
   }
 cleanup:
@@ -76,7 +76,7 @@ static ab_status response_plots(ab_ctx *ctx, const ab_cli_common *c, const char 
                                 const double *wd) {
   ab_status st = AB_OK;
   ab_plot_series *se = NULL;
-  char (*names)[32] = NULL;
+  char(*names)[32] = NULL;
   char base[4096], file[4200], ttl[512];
   const char *dot;
   AB_ALLOC(se, nH);
@@ -94,18 +94,46 @@ static ab_status response_plots(ab_ctx *ctx, const ab_cli_common *c, const char 
       se[i].y = (pass ? wd : w) + (size_t)i * n_out;
       se[i].style = AB_PLOT_LINES;
     }
-    snprintf(ttl, sizeof ttl, "Tip flap %s from rest, stiffness factor H: %s", pass ? "velocity" : "displacement", title);
+    snprintf(ttl, sizeof ttl, "Tip flap %s from rest, stiffness factor H: %s", pass ? "velocity" : "displacement",
+             title);
     {
       char pbuf[4400];
-      ab_plot p = {ab_cli_out_path(c, file, pbuf, sizeof pbuf), ttl, "time [s]",
-                   pass ? "tip flap velocity [m/s]" : "tip flap displacement [m]", 0, 0, 0, 0, NULL, nH, se};
+      ab_plot p = {ab_cli_out_path(c, file, pbuf, sizeof pbuf),
+                   ttl,
+                   "time [s]",
+                   pass ? "tip flap velocity [m/s]" : "tip flap displacement [m]",
+                   0,
+                   0,
+                   0,
+                   0,
+                   NULL,
+                   nH,
+                   se};
       AB_TRY(ab_cli_plot(ctx, &p));
+      ab_cli_wrote(c, p.path);
     }
   }
 cleanup:
   ab_free(se);
   ab_free(names);
   return st;
+}
+
+/* Tip flap over the last revolution of a response (the last `per` of its n samples): mean, min, max of w and the
+ * largest |w'| (the start-up transient left out, as the table's header says). */
+typedef struct last_rev {
+  double mean, min, max, vmax;
+} last_rev;
+static last_rev last_rev_of(int n, int per, const double *w, const double *wd) {
+  last_rev s = {0, INFINITY, -INFINITY, 0};
+  int k0 = n - per > 0 ? n - per : 0;
+  for (int k = k0; k < n; k++) {
+    s.mean += w[k] / (n - k0);
+    s.min = fmin(s.min, w[k]);
+    s.max = fmax(s.max, w[k]);
+    s.vmax = fmax(s.vmax, fabs(wd[k]));
+  }
+  return s;
 }
 
 int ab_cli_hstudy(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
@@ -117,7 +145,8 @@ int ab_cli_hstudy(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
   ab_modal_sweep_opts swo;
   ab_cli_struct_opts so;
   double *H = NULL, *rt = NULL, *rw = NULL, *rwd = NULL;
-  int nH = 0, n_modes = 8, r, response = 0, revs = 10, n_out = 0, *n_resp = NULL;
+  int nH = 0, n_modes = 8, r, response = 0, revs = 10, n_out = 0, *n_resp = NULL, per = 0;
+  double dpsi = 0;
   ab_coupling_blade *blade = NULL;
   char buf[4096];
 
@@ -132,7 +161,8 @@ int ab_cli_hstudy(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
   if (ab_cli_struct_opts_parse(ctx, a, model, &so)) goto cleanup;
   if (factor_opt(ctx, a, "H-flap", &model->structure.f_flap) || factor_opt(ctx, a, "H-lag", &model->structure.f_lag) ||
       factor_opt(ctx, a, "H-torsion", &model->structure.f_torsion) ||
-      factor_opt(ctx, a, "H-axial", &model->structure.f_axial) || factor_opt(ctx, a, "mass-factor", &model->structure.f_mass))
+      factor_opt(ctx, a, "H-axial", &model->structure.f_axial) ||
+      factor_opt(ctx, a, "mass-factor", &model->structure.f_mass))
     goto cleanup;
   r = ab_cli_opt_int(ctx, a, "modes", &n_modes);
   if (r < 0) goto cleanup;
@@ -154,9 +184,10 @@ int ab_cli_hstudy(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
   }
   if (ab_cli_unused(ctx, a)) goto cleanup;
   if (response && !model->aero.present) {
-    AB_ERR_AT(ctx, AB_E_INPUT, model->rotor.loc,
-              "hstudy --response flies the blade in the rotor's aerodynamics: the model needs an aero block (airfoils or "
-              "aero.linear, chord column)");
+    AB_ERR_AT(
+        ctx, AB_E_INPUT, model->rotor.loc,
+        "hstudy --response flies the blade in the rotor's aerodynamics: the model needs an aero block (airfoils or "
+        "aero.linear, chord column)");
     goto cleanup;
   }
   AB_TRY(ab_cli_check_torsion_inertia(ctx, model));
@@ -165,10 +196,12 @@ int ab_cli_hstudy(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
   if (plot) {
     AB_TRY(hstudy_plot(ctx, sw, ab_cli_out_path(c, plot, buf, sizeof buf),
                        model->name && model->name[0] ? model->name : path, so.omega));
+    ab_cli_wrote(c, buf);
   }
   if (response) {
     /* tip flap response versus time for each H (seed 004 fig 9), from rest, on the reduced blade built once */
-    double dpsi = model->simulation.dpsi > 0 ? model->simulation.dpsi : 2.0 * AB_DEG;
+    dpsi = model->simulation.dpsi > 0 ? model->simulation.dpsi : 2.0 * AB_DEG;
+    per = (int)lround(2 * AB_PI / dpsi); /* samples in one revolution */
     n_out = (int)ceil(revs * 2 * AB_PI / dpsi) + 2;
     rt = calloc((size_t)n_out * nH, sizeof *rt);
     rw = calloc((size_t)n_out * nH, sizeof *rw);
@@ -184,7 +217,9 @@ int ab_cli_hstudy(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
       AB_TRY(ab_coupling_h_response(ctx, model, blade->red, H[i], revs, n_out, rt + (size_t)i * n_out,
                                     rw + (size_t)i * n_out, rwd + (size_t)i * n_out, &n_resp[i]));
     }
-    if (plot) AB_TRY(response_plots(ctx, c, plot, model->name && model->name[0] ? model->name : path, nH, H, n_out, n_resp, rt, rw, rwd));
+    if (plot)
+      AB_TRY(response_plots(ctx, c, plot, model->name && model->name[0] ? model->name : path, nH, H, n_out, n_resp, rt,
+                            rw, rwd));
   }
 
   if (c->json) {
@@ -193,7 +228,17 @@ int ab_cli_hstudy(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
     cJSON_AddStringToObject(o, "command", "hstudy");
     cJSON_AddStringToObject(o, "model", path);
     cJSON_AddStringToObject(o, "element", ab_beam_element_name(ab_beam_element_type(beam)));
+    cJSON_AddNumberToObject(o, "elements", ab_beam_n_elements(beam));
+    cJSON_AddNumberToObject(o, "dofs", ab_beam_n_dof(beam));
     cJSON_AddNumberToObject(o, "rotor_speed", so.omega);
+    cJSON_AddNumberToObject(o, "rpm", so.omega / AB_RPM);
+    cJSON_AddNumberToObject(o, "branches", nb);
+    cJSON_AddItemToObject(o, "factors", ab_cli_factors_json(model)); /* on the section table; H on top */
+    if (response) {
+      cJSON_AddNumberToObject(o, "revs", revs);
+      cJSON_AddNumberToObject(o, "dpsi", dpsi / AB_DEG);
+      cJSON_AddNumberToObject(o, "reduced_modes", n_modes);
+    }
     for (int i = 0; i < nH; i++) {
       cJSON *cs = cJSON_CreateObject(), *ms = cJSON_CreateArray();
       cJSON_AddNumberToObject(cs, "H", H[i]);
@@ -208,6 +253,15 @@ int ab_cli_hstudy(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
         cJSON_AddItemToObject(ro, "tip_flap", cJSON_CreateDoubleArray(rw + (size_t)i * n_out, n_resp[i]));
         cJSON_AddItemToObject(ro, "tip_flap_velocity", cJSON_CreateDoubleArray(rwd + (size_t)i * n_out, n_resp[i]));
         cJSON_AddStringToObject(ro, "start", "rest");
+        {
+          last_rev s = last_rev_of(n_resp[i], per, rw + (size_t)i * n_out, rwd + (size_t)i * n_out);
+          cJSON *lr = cJSON_CreateObject();
+          cJSON_AddNumberToObject(lr, "mean_tip_flap", s.mean);
+          cJSON_AddNumberToObject(lr, "min_tip_flap", s.min);
+          cJSON_AddNumberToObject(lr, "max_tip_flap", s.max);
+          cJSON_AddNumberToObject(lr, "max_abs_tip_flap_velocity", s.vmax);
+          cJSON_AddItemToObject(ro, "last_revolution", lr);
+        }
         cJSON_AddItemToObject(cs, "response", ro);
       }
       cJSON_AddItemToArray(cases, cs);
@@ -221,7 +275,8 @@ int ab_cli_hstudy(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
   } else {
     int nb = sw->n_branches;
     printf("%s\nstiffness-factor study at %.4g rad/s (%.4g rpm): frequencies in %s, branches tracked by MAC\n\n",
-           model->name && model->name[0] ? model->name : path, so.omega, so.omega / AB_RPM, so.omega > 0 ? "per rev" : "Hz");
+           model->name && model->name[0] ? model->name : path, so.omega, so.omega / AB_RPM,
+           so.omega > 0 ? "per rev" : "Hz");
     printf("      H  ");
     for (int b = 0; b < nb; b++) printf(" %9s", sw->label[b]);
     printf("\n");
@@ -234,20 +289,12 @@ int ab_cli_hstudy(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
       printf("\n");
     }
     if (response) {
-      printf("\ntip flap response from rest over %d revolutions (blade 1; mean and range over the last revolution):\n", revs);
+      printf("\ntip flap response from rest over %d revolutions (blade 1; mean and range over the last revolution):\n",
+             revs);
       printf("      H    mean tip flap [m]   min [m]      max [m]      max |velocity| [m/s]\n");
       for (int i = 0; i < nH; i++) {
-        int nn = n_resp[i], per = (int)lround(2 * AB_PI / (model->simulation.dpsi > 0 ? model->simulation.dpsi : 2 * AB_DEG));
-        double mean = 0, mn = 1e300, mx = -1e300, vmax = 0;
-        int k0 = nn - per > 0 ? nn - per : 0;
-        for (int k = k0; k < nn; k++) {
-          double w = rw[(size_t)i * n_out + k];
-          mean += w / (nn - k0);
-          mn = fmin(mn, w);
-          mx = fmax(mx, w);
-        }
-        for (int k = 0; k < nn; k++) vmax = fmax(vmax, fabs(rwd[(size_t)i * n_out + k]));
-        printf(" %6.3f   %14.6g   %11.5g  %11.5g   %11.5g\n", H[i], mean, mn, mx, vmax);
+        last_rev s = last_rev_of(n_resp[i], per, rw + (size_t)i * n_out, rwd + (size_t)i * n_out);
+        printf(" %6.3f   %14.6g   %11.5g  %11.5g   %11.5g\n", H[i], s.mean, s.min, s.max, s.vmax);
       }
     }
     if (plot) printf("\nplot written to %s\n", ab_cli_out_path(c, plot, buf, sizeof buf));

@@ -224,7 +224,7 @@ int ab_cli_modes(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
   AB_TRY(ab_modal_damping_from_model(ctx, model, &damp, &damped));
 
   AB_TRY(ab_beam_create(ctx, model, &so.beam, &beam));
-  if (c->dump_dir) AB_TRY(ab_cli_dump_matrices(ctx, beam, ab_cli_out_path(c, c->dump_dir, buf, sizeof buf)));
+  if (c->dump_dir) AB_TRY(ab_cli_dump_matrices(ctx, c, beam, ab_cli_out_path(c, c->dump_dir, buf, sizeof buf)));
   if (n_modes > ab_beam_n_dof(beam)) n_modes = ab_beam_n_dof(beam);
   mo.n_modes = n_modes;
   AB_TRY(ab_modal_result_create(ctx, ab_beam_n_dof(beam), n_modes, &res));
@@ -243,10 +243,15 @@ int ab_cli_modes(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
   }
   AB_TRY(ab_modal_classify(ctx, res, ab_beam_M(beam), ab_beam_dof_kind(beam)));
   AB_TRY(ab_modal_zero_modes(ctx, model, beam, res, so.H, so.omega));
-  if (shapes) AB_TRY(write_shapes(ctx, beam, res, ab_cli_out_path(c, shapes, buf, sizeof buf)));
-  if (plot)
+  if (shapes) {
+    AB_TRY(write_shapes(ctx, beam, res, ab_cli_out_path(c, shapes, buf, sizeof buf)));
+    ab_cli_wrote(c, buf);
+  }
+  if (plot) {
     AB_TRY(plot_shapes(ctx, beam, res, ab_cli_out_path(c, plot, buf, sizeof buf),
                        model->name && model->name[0] ? model->name : path));
+    ab_cli_wrote(c, buf);
+  }
 
   if (c->json) {
     cJSON *o = cJSON_CreateObject(), *arr = cJSON_CreateArray();

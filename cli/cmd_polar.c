@@ -160,6 +160,7 @@ int ab_cli_polar(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
       char ttl[512];
       snprintf(ttl, sizeof ttl, "%s (%s)", table->name, path);
       AB_TRY(polar_plot(ctx, &g, ab_cli_out_path(c, plot, buf, sizeof buf), ttl));
+      ab_cli_wrote(c, buf);
     }
     if (c->json) {
       cJSON *o = cJSON_CreateObject(), *pts = NULL;

@@ -1,9 +1,8 @@
 /* aeroblade simulate: time simulation of the modal-reduced aeroelastic rotor (coupling/).
  * SPDX-License-Identifier: GPL-2.0-or-later */
+#include <cjson/cJSON.h>
 #include <math.h>
 #include <stdio.h>
-
-#include <cjson/cJSON.h>
 
 #include "cli/cli.h"
 #include "coupling/ab_coupling.h"
@@ -32,7 +31,8 @@ int ab_cli_simulate(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
   }
   AB_CHECK(path, AB_E_USAGE, "simulate: missing MODEL (usage: aeroblade simulate MODEL [--revs N] [--dpsi DEG] ...)");
   AB_CHECK(rr == 0 || revs >= 1, AB_E_USAGE, "simulate: --revs must be >= 1, got %d", revs);
-  AB_CHECK(rd == 0 || (dpsi > 0.0 && dpsi <= 45.0), AB_E_USAGE, "simulate: --dpsi must be in (0, 45] deg, got %g", dpsi);
+  AB_CHECK(rd == 0 || (dpsi > 0.0 && dpsi <= 45.0), AB_E_USAGE, "simulate: --dpsi must be in (0, 45] deg, got %g",
+           dpsi);
   AB_CHECK(rm == 0 || mu >= 0.0, AB_E_USAGE, "simulate: --mu must be >= 0, got %g", mu);
   AB_CHECK(rn == 0 || modes >= 1, AB_E_USAGE, "simulate: --modes must be >= 1, got %d", modes);
   AB_CHECK(rh == 0 || hist, AB_E_USAGE, "simulate: --history needs a FILE.csv");
@@ -60,6 +60,7 @@ int ab_cli_simulate(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
   const char *hpath = hist ? ab_cli_out_path(c, hist, hbuf, sizeof hbuf) : NULL;
   st = ab_coupling_simulate(ctx, rot, revs, hpath, &sum);
   if (st != AB_OK && st != AB_E_DIVERGED) goto cleanup;
+  if (hpath) ab_cli_wrote(c, hpath);
   if (c->json) {
     cJSON *j = cJSON_CreateObject(), *mean = cJSON_CreateObject();
     cJSON_AddStringToObject(j, "command", "simulate");
@@ -117,4 +118,3 @@ cleanup:
   ab_input_model_destroy(&model);
   return st == AB_OK ? 0 : ab_status_exit_code(st);
 }
-

@@ -78,7 +78,7 @@ static void usage(FILE *f) {
           "  --json              one JSON object on stdout (schemas: spec/cli.md)\n"
           "  --out DIR           directory for output files (CSV, plots, exports); created if missing\n"
           "  --dump-matrices DIR write the constrained global matrices (Matrix Market)\n"
-          "  --quiet             no progress on stderr\n"
+          "  --quiet             no progress and no \"wrote FILE\" lines on stderr\n"
           "  --help              this text, or a command's options: aeroblade <command> --help\n"
           "  --version           print the version\n\n"
           "MODEL is an aeroblade YAML model (spec/input-format.md) or an NREL BModes .bmi file.\n"
@@ -86,6 +86,10 @@ static void usage(FILE *f) {
 }
 
 /* ---- option helpers (cli.h) --------------------------------------------------------------------- */
+
+void ab_cli_wrote(const ab_cli_common *c, const char *path) {
+  if (!c->quiet) fprintf(stderr, "wrote %s\n", path);
+}
 
 /* "--name", "--name=value", or for one-letter names "-n". */
 static int match(const char *arg, const char *name, const char **eqval) {

@@ -1,15 +1,15 @@
 /* aeroblade CLI: helpers shared by the structural commands (modes, check, fan, hstudy).
  * SPDX-License-Identifier: GPL-2.0-or-later */
 #define _POSIX_C_SOURCE 200809L
+#include "cli/struct_common.h"
+
+#include <cjson/cJSON.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
 
-#include <cjson/cJSON.h>
-
 #include "beam/ab_beam.h"
 #include "cli/cli.h"
-#include "cli/struct_common.h"
 #include "input/ab_input.h"
 #include "modal/ab_modal.h"
 
@@ -79,7 +79,7 @@ ab_status ab_cli_check_torsion_inertia(ab_ctx *ctx, const ab_input_model *m) {
                    "give I_flap and/or I_lag [kg m] to compute modes");
 }
 
-ab_status ab_cli_dump_matrices(ab_ctx *ctx, const ab_beam *b, const char *dir) {
+ab_status ab_cli_dump_matrices(ab_ctx *ctx, const ab_cli_common *c, const ab_beam *b, const char *dir) {
   ab_status st = AB_OK;
   char path[4096];
   struct {
@@ -96,14 +96,25 @@ ab_status ab_cli_dump_matrices(ab_ctx *ctx, const ab_beam *b, const char *dir) {
     if (!mats[i].A) continue;
     snprintf(path, sizeof path, "%s/%s", dir, mats[i].name);
     AB_TRY(ab_fem_matrix_write_mm(ctx, mats[i].A, path, mats[i].what));
+    ab_cli_wrote(c, path);
   }
 cleanup:
   return st;
 }
 
+void *ab_cli_factors_json(const ab_input_model *m) {
+  cJSON *f = cJSON_CreateObject();
+  cJSON_AddNumberToObject(f, "flap", m->structure.f_flap);
+  cJSON_AddNumberToObject(f, "lag", m->structure.f_lag);
+  cJSON_AddNumberToObject(f, "torsion", m->structure.f_torsion);
+  cJSON_AddNumberToObject(f, "axial", m->structure.f_axial);
+  cJSON_AddNumberToObject(f, "mass", m->structure.f_mass);
+  cJSON_AddNumberToObject(f, "damping", m->structure.f_damping);
+  return f;
+}
 
-void *ab_cli_mode_json(int n, const char *label, int kind, double omega, double zeta, const double *energy, double Omega,
-                       double residual) {
+void *ab_cli_mode_json(int n, const char *label, int kind, double omega, double zeta, const double *energy,
+                       double Omega, double residual) {
   cJSON *o = cJSON_CreateObject(), *e = cJSON_CreateObject();
   cJSON_AddNumberToObject(o, "n", n);
   cJSON_AddStringToObject(o, "label", label);
@@ -135,7 +146,7 @@ ab_status ab_cli_sweep(ab_ctx *ctx, const ab_cli_common *c, const ab_input_model
   *beam = NULL;
   *sw = NULL;
   AB_TRY(ab_beam_create(ctx, m, &so->beam, beam));
-  if (c->dump_dir) AB_TRY(ab_cli_dump_matrices(ctx, *beam, ab_cli_out_path(c, c->dump_dir, buf, sizeof buf)));
+  if (c->dump_dir) AB_TRY(ab_cli_dump_matrices(ctx, c, *beam, ab_cli_out_path(c, c->dump_dir, buf, sizeof buf)));
   ab_modal_sweep_opts_default(swo);
   swo->n_track = n_modes < ab_beam_n_dof(*beam) ? n_modes : ab_beam_n_dof(*beam);
   ab_modal_opts_default(&mo);
@@ -151,7 +162,8 @@ ab_status ab_cli_sweep(ab_ctx *ctx, const ab_cli_common *c, const ab_input_model
   AB_TRY(ab_modal_structural_check(ctx, m, *beam, &mo, Hc ? Hc[0] : H[0]));
   AB_TRY(ab_modal_sym_create(ctx, ab_beam_M(*beam), ab_beam_Ke(*beam), ab_beam_Komega(*beam), &mo, &sym));
   if (c->progress) fprintf(stderr, "aeroblade: sweep of %d points, %d branches ...\n", np, swo->n_track);
-  AB_TRY(ab_modal_sweep_run(ctx, sym, ab_beam_M(*beam), ab_beam_dof_kind(*beam), np, Hc ? Hc : H, Oc ? Oc : Omega, swo, sw));
+  AB_TRY(ab_modal_sweep_run(ctx, sym, ab_beam_M(*beam), ab_beam_dof_kind(*beam), np, Hc ? Hc : H, Oc ? Oc : Omega, swo,
+                            sw));
 cleanup:
   ab_modal_sym_destroy(&sym);
   ab_free(Hc);

@@ -9,8 +9,8 @@
 #include "modal/ab_modal.h"
 
 typedef struct ab_cli_struct_opts {
-  double omega; /* rad/s: the model's rotor speed unless --rpm / --omega */
-  double H;     /* the model's stiffness factor unless --H */
+  double omega;      /* rad/s: the model's rotor speed unless --rpm / --omega */
+  double H;          /* the model's stiffness factor unless --H */
   ab_beam_opts beam; /* --element, --elements */
 } ab_cli_struct_opts;
 
@@ -19,11 +19,14 @@ int ab_cli_struct_opts_parse(ab_ctx *ctx, ab_cli_args *a, const ab_input_model *
 /* Torsion modes need torsional inertia (spec/input-format.md): a located error when it is zero everywhere. */
 ab_status ab_cli_check_torsion_inertia(ab_ctx *ctx, const ab_input_model *m);
 /* --dump-matrices DIR: M.mtx, Ke.mtx, Komega.mtx, G.mtx (C.mtx when damping exists). */
-ab_status ab_cli_dump_matrices(ab_ctx *ctx, const ab_beam *b, const char *dir);
+ab_status ab_cli_dump_matrices(ab_ctx *ctx, const ab_cli_common *c, const ab_beam *b, const char *dir);
 const char *ab_cli_kind_name(int kind);
+/* The model's per-direction stiffness, mass and damping factors (after command-line overrides) as a cJSON object
+ * {"flap", "lag", "torsion", "axial", "mass", "damping"}. */
+void *ab_cli_factors_json(const ab_input_model *m);
 /* One mode as a cJSON object (spec/cli.md "modes" entry); energy has AB_BEAM_NKIND fractions; residual < 0 omitted. */
-void *ab_cli_mode_json(int n, const char *label, int kind, double omega, double zeta, const double *energy, double Omega,
-                       double residual);
+void *ab_cli_mode_json(int n, const char *label, int kind, double omega, double zeta, const double *energy,
+                       double Omega, double residual);
 
 /* Build the blade (writing its matrices with --dump-matrices) and run a MAC-tracked sweep over np points
  * (H[i], Omega[i]); either array may be NULL: then so->H or so->omega at every point. n_modes branches.

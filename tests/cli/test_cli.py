@@ -144,9 +144,13 @@ for name, args, written in [
         ("polar", ("polar", airfoil, "--alpha", "0:10:3", "--mach", "0.3", "--plot", "p.svg"), "p.svg"),
         ("convert", ("convert", bmi), "Test01_nonunif_blade.yaml")]:
     d = os.path.join(outroot, name, "two", "levels")
-    rc, out, err = run(*(args + ("--out", d, "--quiet")))
+    rc, out, err = run(*(args + ("--out", d)))
     check(rc == 0 and os.path.isfile(os.path.join(d, written)),
           "%s --out %s: directory created, %s written in it (exit %d: %s)" % (name, d, written, rc, err.strip()))
+    # every command announces each file it writes on stderr (issue 18), unless --quiet
+    check("wrote " + os.path.join(d, written) in err.splitlines(), "%s announces %s on stderr: %s" % (name, written, err))
+    rc, out, err = run(*(args + ("--out", d, "--quiet")))
+    check(rc == 0 and "wrote" not in err, "%s --quiet: no announcement (%s)" % (name, err.strip()))
 rc, out, err = run("polar", airfoil, "--alpha", "3", "--mach", "0.3", "--out", os.path.join(outroot, "polar", "two"))
 check(rc == 0 and "CL" in out, "--out on an existing directory is fine (exit %d: %s)" % (rc, err.strip()))
 blocker = os.path.join(outroot, "a_file")

@@ -238,6 +238,34 @@ if os.path.exists(ghm):
         check(all(mean[i] > mean[i + 1] for i in range(len(mean) - 1)), "steady tip deflection decreases with H: %s" % mean)
         check(png_ok(os.path.join(A.work, "ghm_h_response.png")) and png_ok(os.path.join(A.work, "ghm_h_velocity.png")),
               "response and velocity plots written")
+    # issue 18: every factor that shaped the result is in the JSON; the table's max |velocity| is over the last
+    # revolution (as its header says), equal to the JSON's last_revolution summary and to the history's own last
+    # revolution; each file written is announced on stderr ("wrote PATH"), and not with --quiet
+    hp2 = os.path.join(A.work, "ghm_f.png")
+    args = ("hstudy", ghm, "--H", "0.5,2", "--H-flap", "2", "--mass-factor", "1.1", "--response", "--revs", "3")
+    rc, out, err = run(*(args + ("--json", "--plot", hp2)))
+    rct, outt, errt = run(*(args + ("--quiet",)))
+    check(rc == 0 and rct == 0, "hstudy --H-flap 2 --mass-factor 1.1 --response ran")
+    if rc == 0 and rct == 0:
+        j = json.loads(out)
+        check(j["factors"] == {"flap": 2, "lag": 1, "torsion": 1, "axial": 1, "mass": 1.1, "damping": 1} and
+              j["revs"] == 3 and j["dpsi"] == 2 and j["rotor_speed"] > 0 and j["reduced_modes"] > 0,
+              "hstudy JSON records the factors, revs, dpsi, modes: %s" % {k: j.get(k) for k in ("factors", "revs", "dpsi")})
+        want = ["wrote " + hp2] + ["wrote " + os.path.join(A.work, "ghm_f_%s.png" % w) for w in ("response", "velocity")]
+        check([l for l in err.splitlines() if l.startswith("wrote ")] == want, "hstudy announces its three files: %s" % err)
+        check("wrote" not in errt, "--quiet: no announcement")
+        rows = [l.split() for l in outt.splitlines()[-2:]]
+        for c, row in zip(j["cases"], rows):
+            lr, r = c["response"]["last_revolution"], c["response"]
+            last = r["tip_flap_velocity"][-per:]
+            check(float(row[0]) == c["H"] and rel(float(row[4]), lr["max_abs_tip_flap_velocity"]) < 1e-4 and
+                  lr["max_abs_tip_flap_velocity"] == max(abs(v) for v in last) and
+                  max(abs(v) for v in r["tip_flap_velocity"]) > 1.05 * lr["max_abs_tip_flap_velocity"],
+                  "H %g: max |velocity| over the last revolution %s (table) = %g (JSON), below the start-up peak %g"
+                  % (c["H"], row[4], lr["max_abs_tip_flap_velocity"], max(abs(v) for v in r["tip_flap_velocity"])))
+    for f in [hp2] + [os.path.join(A.work, "ghm_f_%s.png" % w) for w in ("response", "velocity")]:
+        if os.path.exists(f):
+            os.remove(f)
 
 print("%d passed, %d failed" % (passed, failed))
 sys.exit(0 if failed == 0 and passed > 0 else 1)
