@@ -16,6 +16,8 @@
 #include "input/ab_input.h"
 #include "modal/ab_modal.h"
 
+/* Mode shapes at the nodes; complex shapes (res->shape_im, the gyroscopic/damped solve) add the imaginary parts in
+ * the same order as *_im columns after the real ones, whose names stay as for real modes. */
 static ab_status write_shapes(ab_ctx *ctx, const ab_beam *b, const ab_modal_result *res, const char *path) {
   ab_status st = AB_OK;
   ab_atomic_file *af = NULL;
@@ -23,16 +25,23 @@ static ab_status write_shapes(ab_ctx *ctx, const ab_beam *b, const ab_modal_resu
   const double *r = ab_beam_node_r(b);
   AB_TRY(ab_atomic_file_open(ctx, path, &af));
   f = ab_atomic_file_stream(af);
-  fprintf(f, "# aeroblade %s mode shapes at the structural nodes (mass-normalised, SI; phi in rad)\n",
-          AB_VERSION_STRING);
-  fprintf(f, "mode,label,freq_hz,r,u,v,w,phi,v_slope,w_slope\n");
+  fprintf(f, "# aeroblade %s mode shapes at the structural nodes (mass-normalised, SI; phi in rad)%s\n",
+          AB_VERSION_STRING,
+          res->shape_im ? "; complex modes: shape = real + i imaginary (_im) parts, of the root with Im s > 0" : "");
+  fprintf(f, "mode,label,freq_hz,r,u,v,w,phi,v_slope,w_slope%s\n",
+          res->shape_im ? ",u_im,v_im,w_im,phi_im,v_slope_im,w_slope_im" : "");
   for (int k = 0; k < res->n; k++) {
-    const double *x = res->shape + (size_t)k * res->n_dof;
     for (int i = 0; i < ab_beam_n_nodes(b); i++) {
       double q[8];
-      AB_TRY(ab_beam_eval(ctx, b, x, r[i], q));
-      fprintf(f, "%d,%s,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", k + 1, res->label[k], res->omega[k] / (2 * AB_PI),
+      AB_TRY(ab_beam_eval(ctx, b, res->shape + (size_t)k * res->n_dof, r[i], q));
+      fprintf(f, "%d,%s,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g", k + 1, res->label[k], res->omega[k] / (2 * AB_PI),
               r[i], q[AB_BEAM_U], q[AB_BEAM_V], q[AB_BEAM_W], q[AB_BEAM_PHI], q[6], q[7]);
+      if (res->shape_im) {
+        AB_TRY(ab_beam_eval(ctx, b, res->shape_im + (size_t)k * res->n_dof, r[i], q));
+        fprintf(f, ",%.9g,%.9g,%.9g,%.9g,%.9g,%.9g", q[AB_BEAM_U], q[AB_BEAM_V], q[AB_BEAM_W], q[AB_BEAM_PHI], q[6],
+                q[7]);
+      }
+      fprintf(f, "\n");
     }
   }
   AB_TRY(ab_atomic_file_commit(ctx, &af));
@@ -235,6 +244,7 @@ int ab_cli_modes(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
   if (coriolis || damped || ab_beam_C(beam)) {
     AB_TRY(ab_modal_gyro_create(ctx, ab_beam_M(beam), ab_beam_Ke(beam), ab_beam_Komega(beam), ab_beam_G(beam),
                                 ab_beam_C(beam), &mo, &gyro));
+    if (shapes) AB_TRY(ab_modal_result_complex(ctx, res)); /* complex shapes: real and imaginary columns */
     AB_TRY(ab_modal_gyro_solve(ctx, gyro, so.H, so.omega, &damp, res));
     coriolis = 1;
   } else {

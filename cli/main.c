@@ -29,6 +29,8 @@ static const command commands[] = {
      "aeroblade modes MODEL [--rpm X | --omega X] [--modes N] [--element timoshenko|flt] [--elements N] [--H X]\n"
      "                      [--coriolis] [--shapes FILE.csv] [--plot FILE.png|.svg|.pdf] [--dump-matrices DIR]\n"
      "                      [--method arpack|dense] [--json]\n"
+     "  --shapes: CSV of the shapes at the nodes; complex (gyroscopic/damped) modes add imaginary parts as *_im "
+     "columns\n"
      "  --plot: flap w, lag v and torsion phi against radius, each curve scaled to peak magnitude 1, the legend\n"
      "  giving label and frequency (and the energy share of a secondary component)",
      "rotating natural frequencies and mode shapes", 0},

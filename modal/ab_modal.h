@@ -61,6 +61,9 @@ typedef struct ab_modal_result {
   double *omega;      /* rad/s: sqrt(omega2) (negative eigenvalues: -sqrt(-omega2)) */
   double *zeta;       /* damping ratio (0 for the undamped problem) */
   double *shape;      /* n_dof x n, x^T M x = 1 */
+  double *shape_im;   /* n_dof x n or NULL: imaginary parts of complex shapes (gyroscopic/damped solve), kept only
+                         after ab_modal_result_complex; shape + i shape_im is the eigenvector of the root
+                         s = -zeta |s| + i omega (Im s >= 0) with the phase and scale of shape (largest component real) */
   double *energy;     /* AB_BEAM_NKIND x n, column-major: kinetic-energy fraction per kind (sum 1) */
   ab_beam_kind *kind; /* dominant kind per mode */
   int *order;         /* 1-based order within its kind (1F, 2F, ...) */
@@ -75,6 +78,9 @@ typedef struct ab_modal_result {
 
 ab_status ab_modal_result_create(ab_ctx *ctx, int n_dof, int n_max, ab_modal_result **res);
 void ab_modal_result_destroy(ab_modal_result **res);
+/* Keep the imaginary parts of complex shapes in res->shape_im (allocated here, zero; written by ab_modal_gyro_solve,
+ * rotated with the real parts by ab_modal_classify). AB_E_NOMEM. Call once, before the solves. */
+ab_status ab_modal_result_complex(ab_ctx *ctx, ab_modal_result *res);
 
 /* Symmetric solver for K(H, Omega) = H Ke + Omega^2 Komega against M. Symbolic work once.
  * The solver keeps its own copies of M, Ke, Komega (exact zeros dropped), so the caller's matrices

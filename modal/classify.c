@@ -120,21 +120,27 @@ static void split_cluster(ab_modal_result *res, const ab_fem_matrix *M, const ab
       ord[ba] = bj;
     }
   }
-  for (int i = 0; i < n; i++) {
-    for (int j = 0; j < m; j++) {
-      double t = 0.0;
-      for (int a = 0; a < m; a++) t += X[(size_t)a * n + i] * Q[ord[j] * m + a];
-      row[j] = t;
+  for (int part = 0; part < (res->shape_im ? 2 : 1); part++) { /* imaginary parts (complex shapes) alike */
+    double *Y = part ? res->shape_im + (size_t)j0 * n : X;
+    for (int i = 0; i < n; i++) {
+      for (int j = 0; j < m; j++) {
+        double t = 0.0;
+        for (int a = 0; a < m; a++) t += Y[(size_t)a * n + i] * Q[ord[j] * m + a];
+        row[j] = t;
+      }
+      for (int j = 0; j < m; j++) Y[(size_t)j * n + i] = row[j];
     }
-    for (int j = 0; j < m; j++) X[(size_t)j * n + i] = row[j];
   }
   for (int j = 0; j < m; j++) { /* sign convention: largest component positive */
     double *x = X + (size_t)j * n, big = 0;
     int ib = 0;
     for (int i = 0; i < n; i++)
       if (fabs(x[i]) > big) big = fabs(x[i]), ib = i;
-    if (x[ib] < 0)
+    if (x[ib] < 0) {
       for (int i = 0; i < n; i++) x[i] = -x[i];
+      if (res->shape_im)
+        for (int i = 0; i < n; i++) res->shape_im[(size_t)(j0 + j) * n + i] *= -1;
+    }
   }
 }
 

@@ -405,6 +405,10 @@ static void store_mode(ab_modal_gyro *g, ab_modal_result *res, int k, double sre
   for (int i = 0; i < n; i++) nrm += sh[i] * g->tmp2[i];
   nrm = nrm > 0 ? sqrt(nrm) : 1.0;
   for (int i = 0; i < n; i++) sh[i] /= nrm;
+  if (res->shape_im) { /* the imaginary part after the same rotation and scale, of the root with Im s >= 0 */
+    double *si = res->shape_im + (size_t)k * n, sg = sim < 0 ? -1.0 : 1.0;
+    for (int i = 0; i < n; i++) si[i] = xi ? sg * (xr[i] * ci + xi[i] * cr) / nrm : 0.0;
+  }
   res->omega[k] = fabs(sim);
   res->omega2[k] = mag * mag;
   res->zeta[k] = mag > 0 ? -sre / mag : 0.0;

@@ -78,6 +78,14 @@ cleanup:
   return st;
 }
 
+ab_status ab_modal_result_complex(ab_ctx *ctx, ab_modal_result *res) {
+  ab_status st = AB_OK;
+  AB_CHECK(res != NULL, AB_E_USAGE, "ab_modal_result_complex: res is NULL");
+  if (!res->shape_im) AB_ALLOC(res->shape_im, (size_t)res->n_dof * (size_t)res->n_max);
+cleanup:
+  return st;
+}
+
 void ab_modal_result_destroy(ab_modal_result **res) {
   ab_modal_result *r;
   if (!res || !*res) return;
@@ -86,6 +94,7 @@ void ab_modal_result_destroy(ab_modal_result **res) {
   ab_free(r->omega);
   ab_free(r->zeta);
   ab_free(r->shape);
+  ab_free(r->shape_im);
   ab_free(r->energy);
   ab_free(r->kind);
   ab_free(r->order);

@@ -210,6 +210,30 @@ for model in ("bo105.yaml", "nrel5mw.yaml"):
         check(j_new < 0.3 * j_lin, "%s torsion %s smooth: slope jump %.3g vs %.3g linear between nodes" % (model, k, j_new, j_lin))
     os.remove(png)
 
+# --- modes --shapes of complex (gyroscopic) modes (issue 18): real columns keep their names, _im columns follow. The
+# Coriolis force of a lag velocity is axial and in quadrature: the 1L shape's axial motion is all imaginary (it was
+# lost when only real parts were written); the undamped, non-gyroscopic solve keeps the real-only columns
+import csv as _csv
+def read_shapes(f):
+    rows = list(_csv.reader(l for l in open(f) if not l.startswith("#")))
+    return rows[0], [dict(zip(rows[0], r)) for r in rows[1:]]
+cs, rs = os.path.join(A.work, "cshapes.csv"), os.path.join(A.work, "rshapes.csv")
+rc, out, err = run("modes", ex("bo105.yaml"), "--coriolis", "--modes", "4", "--shapes", cs, "--quiet")
+rc2, out2, err2 = run("modes", ex("bo105.yaml"), "--modes", "4", "--shapes", rs, "--quiet")
+check(rc == 0 and rc2 == 0, "modes --shapes, with and without --coriolis")
+if rc == 0 and rc2 == 0:
+    real_cols = "mode,label,freq_hz,r,u,v,w,phi,v_slope,w_slope".split(",")
+    hc, rows = read_shapes(cs)
+    hr, _ = read_shapes(rs)
+    check(hr == real_cols, "real modes: the real columns only (%s)" % hr)
+    check(hc == real_cols + [c + "_im" for c in real_cols[4:]], "complex modes: real columns, then _im columns (%s)" % hc)
+    tip = [r for r in rows if r["label"] == "1L"][-1]
+    u, ui, v = float(tip["u"]), float(tip["u_im"]), float(tip["v"])
+    check(abs(ui) > 1e-3 * abs(v) and abs(u) < 1e-6 * abs(ui),
+          "1L with Coriolis: tip axial motion in quadrature (u %.3g, u_im %.3g, v %.3g)" % (u, ui, v))
+    for f in (cs, rs):
+        os.remove(f)
+
 # --- bad-input catalogue: every case exits 1 with exactly its located messages and no numbers -------------------
 # tests/input/invalid/NN_what.yaml + NN_what.expect (one expected message per line, as the user sees them; an optional first
 # line "# status AB_E_..." names the library status, all of them input-class: exit 1). Run from the catalogue directory, as

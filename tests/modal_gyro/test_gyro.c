@@ -10,6 +10,8 @@
  *    frequency omega sqrt(1 - zeta^2) (single-DOF result, e.g. Meirovitch, "Fundamentals of Vibrations", 2001, eq 2.52).
  * 3. ARPACK (dnaupd, shift-invert, UMFPACK) equals dense LAPACKE dggev on the same matrices (1e-8), with Rayleigh
  *    damping and Coriolis.
+ * 4. Complex shapes (ab_modal_result_complex): x = shape + i shape_im solves (-omega^2 M + i omega Omega G + K) x = 0
+ *    (the undamped gyroscopic case of 1: u and v in quadrature, so shape_im is not small), the largest component real.
  */
 #include "ab_test.h"
 
@@ -91,6 +93,41 @@ int main(void) {
     double a0 = kt[0] - m * Omega * Omega;
     AB_TEST_CHECK(fabs(ra->omega[0] - sqrt(a0 / m)) > 1e-3 * ra->omega[0], "Coriolis changes the lowest frequency (%.6f vs %.6f)",
                   ra->omega[0], sqrt(a0 / m));
+  }
+
+  /* 4. complex shapes of 1: residual of the quadratic problem with the complex vector, computed here from the
+   *    matrices (1e-10, as the solver's own residual above); a rotating-frame oscillator's mode is elliptic, so the
+   *    imaginary part is of the order of the real part (> 0.1 of its norm) */
+  AB_TEST_CHECK(ra->shape_im == NULL, "no imaginary parts unless asked for");
+  AB_TEST_CHECK(ab_modal_result_complex(ctx, ra) == AB_OK && ra->shape_im, "complex shapes enabled");
+  AB_TEST_CHECK(ab_modal_gyro_solve(ctx, g, 1.0, Omega, NULL, ra) == AB_OK, "gyroscopic solve, complex shapes");
+  {
+    int n = 2 * NB;
+    double mr[2 * NB], mi[2 * NB], kr_[2 * NB], ki[2 * NB], gr[2 * NB], gi[2 * NB];
+    for (int k = 0; k < ra->n; k++) {
+      const double *xr = ra->shape + (size_t)k * n, *xi = ra->shape_im + (size_t)k * n;
+      double w = ra->omega[k], rr = 0, nk = 0, nr = 0, ni = 0, big = 0;
+      int ib = 0;
+      ab_fem_matrix_mult(M, 1.0, xr, 0.0, mr);
+      ab_fem_matrix_mult(M, 1.0, xi, 0.0, mi);
+      ab_fem_matrix_mult(Ke, 1.0, xr, 0.0, kr_);
+      ab_fem_matrix_mult(Kw, Omega * Omega, xr, 1.0, kr_);
+      ab_fem_matrix_mult(Ke, 1.0, xi, 0.0, ki);
+      ab_fem_matrix_mult(Kw, Omega * Omega, xi, 1.0, ki);
+      ab_fem_matrix_mult(G, Omega, xr, 0.0, gr);
+      ab_fem_matrix_mult(G, Omega, xi, 0.0, gi);
+      for (int i = 0; i < n; i++) {
+        double re = -w * w * mr[i] - w * gi[i] + kr_[i], im = -w * w * mi[i] + w * gr[i] + ki[i];
+        rr += re * re + im * im;
+        nk += kr_[i] * kr_[i] + ki[i] * ki[i];
+        nr += xr[i] * xr[i];
+        ni += xi[i] * xi[i];
+        if (hypot(xr[i], xi[i]) > big) big = hypot(xr[i], xi[i]), ib = i;
+      }
+      AB_TEST_CHECK(sqrt(rr) <= 1e-10 * sqrt(nk), "mode %d: complex residual %.2e of |K x|", k + 1, sqrt(rr / nk));
+      AB_TEST_CHECK(sqrt(ni) > 0.1 * sqrt(nr), "mode %d: imaginary part %.3g of the real part", k + 1, sqrt(ni / nr));
+      AB_TEST_CHECK(fabs(xi[ib]) <= 1e-14 * big, "mode %d: largest component real (%.2e)", k + 1, xi[ib]);
+    }
   }
 
   /* 2. modal damping at Omega = 0: zeta exactly, damped frequency omega sqrt(1 - zeta^2) */
