@@ -84,6 +84,18 @@ const ab_fem_dofmap *ab_beam_dofmap(const ab_beam *b);
 /* Full DOF index of (node, slot), -1 if none. */
 int ab_beam_node_dof(const ab_beam *b, int node, int slot);
 
+/* Where reduced DOF i (a row of the global matrices, 0-based) sits and what it is: a node DOF (node 0-based from the
+ * root, element -1) named u, v, w, phi, v', w' (v', w': the lag and flap rotations, slopes when shear-rigid), or an
+ * element's internal DOF (flt: phi at the midpoint, u at 1/3 and 2/3; node -1, element 0-based) named by its kind.
+ * r in m from the rotor centre. AB_E_USAGE for i outside 0 .. n_dof - 1. */
+typedef struct ab_beam_dof_info {
+  int node, element;
+  double r;
+  const char *name; /* static string */
+  ab_beam_kind kind;
+} ab_beam_dof_info;
+ab_status ab_beam_dof_info_get(ab_ctx *ctx, const ab_beam *b, int reduced, ab_beam_dof_info *info);
+
 /* Interpolate a reduced DOF vector x at radius r (root offset <= r <= tip) with the element shape
  * functions: out[AB_BEAM_U..AB_BEAM_WS] = u, v, w, phi, lag rotation, flap rotation, and
  * out[6] = v' , out[7] = w' (slopes dv/dx, dw/dx). */

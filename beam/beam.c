@@ -45,6 +45,7 @@ struct ab_beam {
   ab_beam_elem_in *el; /* per element input (for eval) */
   int el_node[AB_BEAM_ELEM_MAXDOF], el_slot[AB_BEAM_ELEM_MAXDOF];
   ab_beam_kind el_kind[AB_BEAM_ELEM_MAXDOF];
+  double el_xi[AB_BEAM_ELEM_MAXDOF]; /* internal DOFs: station along the element */
   ab_fem_dofmap *map;
   ab_fem_matrix *M, *Ke, *Kw, *G, *C;
   ab_beam_kind *kind;
@@ -642,6 +643,7 @@ ab_status ab_beam_create(ab_ctx *ctx, const ab_input_model *model, const ab_beam
     b->el_node[k] = eo->node[k];
     b->el_slot[k] = eo->slot[k];
     b->el_kind[k] = eo->kind[k];
+    b->el_xi[k] = eo->xi[k];
     if (eo->node[k] < 0 && eo->slot[k] + 1 > b->n_int) b->n_int = eo->slot[k] + 1;
   }
   b->n_full = AB_BEAM_NODE_DOF * b->n_nodes + b->n_int * b->n_el;
@@ -761,6 +763,34 @@ const ab_fem_dofmap *ab_beam_dofmap(const ab_beam *b) { return b->map; }
 int ab_beam_node_dof(const ab_beam *b, int node, int slot) {
   if (!b || node < 0 || node >= b->n_nodes || slot < 0 || slot >= AB_BEAM_NODE_DOF) return -1;
   return AB_BEAM_NODE_DOF * node + slot;
+}
+
+ab_status ab_beam_dof_info_get(ab_ctx *ctx, const ab_beam *b, int reduced, ab_beam_dof_info *info) {
+  ab_status st = AB_OK;
+  static const char *node_name[AB_BEAM_NODE_DOF] = {"u", "v", "w", "phi", "v'", "w'"};
+  static const char *kind_name[AB_BEAM_NKIND] = {"u", "v", "w", "phi"}; /* by ab_beam_kind */
+  int full;
+  AB_CHECK(b && info, AB_E_USAGE, "ab_beam_dof_info_get: NULL argument");
+  AB_CHECK(reduced >= 0 && reduced < ab_fem_dofmap_n_free(b->map), AB_E_USAGE,
+           "ab_beam_dof_info_get: DOF %d outside 0 .. %d", reduced, ab_fem_dofmap_n_free(b->map) - 1);
+  full = ab_fem_dofmap_full(b->map, reduced);
+  info->kind = b->kind[reduced];
+  if (full < AB_BEAM_NODE_DOF * b->n_nodes) {
+    info->node = full / AB_BEAM_NODE_DOF;
+    info->element = -1;
+    info->r = b->node_r[info->node];
+    info->name = node_name[full % AB_BEAM_NODE_DOF];
+  } else {
+    int j = full - AB_BEAM_NODE_DOF * b->n_nodes, e = j / b->n_int, s = j % b->n_int, k = 0;
+    while (k < b->ndof_el && !(b->el_node[k] < 0 && b->el_slot[k] == s)) k++;
+    AB_CHECK(k < b->ndof_el, AB_E_INTERNAL, "internal DOF %d of element %d not in the element layout", s, e + 1);
+    info->node = -1;
+    info->element = e;
+    info->r = b->el[e].r0 + b->el_xi[k] * (b->el[e].r1 - b->el[e].r0);
+    info->name = kind_name[b->el_kind[k]];
+  }
+cleanup:
+  return st;
 }
 
 ab_status ab_beam_eval(ab_ctx *ctx, const ab_beam *b, const double *x, double r, double out[8]) {

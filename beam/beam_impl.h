@@ -89,6 +89,7 @@ typedef struct ab_beam_elem_out {
   int node[AB_BEAM_ELEM_MAXDOF];   /* 0 or 1: DOF of the element's inboard/outboard node; -1: internal DOF */
   int slot[AB_BEAM_ELEM_MAXDOF];   /* node DOFs: AB_BEAM_U..AB_BEAM_WS; internal DOFs: 0, 1, ... (element-local numbering) */
   ab_beam_kind kind[AB_BEAM_ELEM_MAXDOF];
+  double xi[AB_BEAM_ELEM_MAXDOF]; /* internal DOFs: their station (r - r0) / L along the element */
   /* row-major ndof x ndof */
   double M[AB_BEAM_ELEM_MAXDOF * AB_BEAM_ELEM_MAXDOF];
   double Ke[AB_BEAM_ELEM_MAXDOF * AB_BEAM_ELEM_MAXDOF];

@@ -347,9 +347,9 @@ ab_status ab_beam_elem_flt(ab_ctx *ctx, const ab_beam_elem_in *in, ab_beam_elem_
       out->kind[6 * nd + k] = kinds[k];
     }
   }
-  out->node[D_PM] = -1, out->slot[D_PM] = 0, out->kind[D_PM] = AB_BEAM_KIND_TORSION;
-  out->node[D_UA] = -1, out->slot[D_UA] = 1, out->kind[D_UA] = AB_BEAM_KIND_AXIAL;
-  out->node[D_UB] = -1, out->slot[D_UB] = 2, out->kind[D_UB] = AB_BEAM_KIND_AXIAL;
+  out->node[D_PM] = -1, out->slot[D_PM] = 0, out->kind[D_PM] = AB_BEAM_KIND_TORSION, out->xi[D_PM] = 0.5;
+  out->node[D_UA] = -1, out->slot[D_UA] = 1, out->kind[D_UA] = AB_BEAM_KIND_AXIAL, out->xi[D_UA] = 1.0 / 3;
+  out->node[D_UB] = -1, out->slot[D_UB] = 2, out->kind[D_UB] = AB_BEAM_KIND_AXIAL, out->xi[D_UB] = 2.0 / 3;
 
   L = in->r1 - in->r0;
   sp = sin(in->precone);

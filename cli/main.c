@@ -79,7 +79,7 @@ static void usage(FILE *f) {
           "\ncommon options:\n"
           "  --json              one JSON object on stdout (schemas: spec/cli.md)\n"
           "  --out DIR           directory for output files (CSV, plots, exports); created if missing\n"
-          "  --dump-matrices DIR write the constrained global matrices (Matrix Market)\n"
+          "  --dump-matrices DIR write the constrained global matrices (Matrix Market) and their DOF map dofs.csv\n"
           "  --quiet             no progress and no \"wrote FILE\" lines on stderr\n"
           "  --help              this text, or a command's options: aeroblade <command> --help\n"
           "  --version           print the version\n\n"

@@ -79,6 +79,34 @@ ab_status ab_cli_check_torsion_inertia(ab_ctx *ctx, const ab_input_model *m) {
                    "give I_flap and/or I_lag [kg m] to compute modes");
 }
 
+/* dofs.csv beside the matrices: what each row/column of the .mtx files is (beam DOF map). */
+static ab_status write_dofs(ab_ctx *ctx, const ab_beam *b, const char *path) {
+  ab_status st = AB_OK;
+  ab_atomic_file *af = NULL;
+  FILE *f;
+  AB_TRY(ab_atomic_file_open(ctx, path, &af));
+  f = ab_atomic_file_stream(af);
+  fprintf(f,
+          "# aeroblade %s DOFs of the .mtx files: row = their 1-based index; node 1 = the root (blank for an "
+          "element's internal DOF, whose element is given); r in m from the rotor centre; v', w' rotations [rad]\n",
+          AB_VERSION_STRING);
+  fprintf(f, "row,node,element,r,dof,kind\n");
+  for (int i = 0; i < ab_beam_n_dof(b); i++) {
+    ab_beam_dof_info d;
+    AB_TRY(ab_beam_dof_info_get(ctx, b, i, &d));
+    fprintf(f, "%d,", i + 1);
+    if (d.node >= 0)
+      fprintf(f, "%d,,", d.node + 1);
+    else
+      fprintf(f, ",%d,", d.element + 1);
+    fprintf(f, "%.15g,%s,%s\n", d.r, d.name, ab_cli_kind_name(d.kind)); /* 15 digits: no binary noise */
+  }
+  AB_TRY(ab_atomic_file_commit(ctx, &af));
+cleanup:
+  ab_atomic_file_abort(&af);
+  return st;
+}
+
 ab_status ab_cli_dump_matrices(ab_ctx *ctx, const ab_cli_common *c, const ab_beam *b, const char *dir) {
   ab_status st = AB_OK;
   char path[4096];
@@ -98,6 +126,9 @@ ab_status ab_cli_dump_matrices(ab_ctx *ctx, const ab_cli_common *c, const ab_bea
     AB_TRY(ab_fem_matrix_write_mm(ctx, mats[i].A, path, mats[i].what));
     ab_cli_wrote(c, path);
   }
+  snprintf(path, sizeof path, "%s/dofs.csv", dir);
+  AB_TRY(write_dofs(ctx, b, path));
+  ab_cli_wrote(c, path);
 cleanup:
   return st;
 }

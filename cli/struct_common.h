@@ -18,7 +18,8 @@ typedef struct ab_cli_struct_opts {
 int ab_cli_struct_opts_parse(ab_ctx *ctx, ab_cli_args *a, const ab_input_model *m, ab_cli_struct_opts *o);
 /* Torsion modes need torsional inertia (spec/input-format.md): a located error when it is zero everywhere. */
 ab_status ab_cli_check_torsion_inertia(ab_ctx *ctx, const ab_input_model *m);
-/* --dump-matrices DIR: M.mtx, Ke.mtx, Komega.mtx, G.mtx (C.mtx when damping exists). */
+/* --dump-matrices DIR: M.mtx, Ke.mtx, Komega.mtx, G.mtx (C.mtx when damping exists) and dofs.csv (row, node, element,
+ * r, dof, kind of every row of the matrices), each announced (ab_cli_wrote). */
 ab_status ab_cli_dump_matrices(ab_ctx *ctx, const ab_cli_common *c, const ab_beam *b, const char *dir);
 const char *ab_cli_kind_name(int kind);
 /* The model's per-direction stiffness, mass and damping factors (after command-line overrides) as a cJSON object

@@ -152,6 +152,22 @@ static void test_arpack_vs_dense(ab_ctx *ctx) {
                   "eval outside the blade rejected");
     ab_ctx_clear(ctx);
   }
+  /* DOF info: the tip's w and phi rows found by the node map come back as node 40, r = 5.5 m, "w" / "phi" */
+  {
+    ab_beam_dof_info di;
+    int dw = ab_fem_dofmap_reduced(ab_beam_dofmap(b), ab_beam_node_dof(b, 40, AB_BEAM_W));
+    int dv = ab_fem_dofmap_reduced(ab_beam_dofmap(b), ab_beam_node_dof(b, 40, AB_BEAM_VS));
+    AB_TEST_CHECK(ab_beam_dof_info_get(ctx, b, dw, &di) == AB_OK && di.node == 40 && di.element == -1 && di.r == 5.5 &&
+                      strcmp(di.name, "w") == 0 && di.kind == AB_BEAM_KIND_FLAP,
+                  "dof info of the tip w: node %d, r %g, %s", di.node, di.r, di.name);
+    AB_TEST_CHECK(
+        ab_beam_dof_info_get(ctx, b, dv, &di) == AB_OK && strcmp(di.name, "v'") == 0 && di.kind == AB_BEAM_KIND_LAG,
+        "dof info of the tip lag rotation: %s", di.name);
+    AB_TEST_CHECK(
+        ab_beam_dof_info_get(ctx, b, ab_beam_n_dof(b), &di) == AB_E_USAGE && has_msg(ctx, "ab_beam_dof_info_get: DOF"),
+        "dof info outside the DOFs rejected");
+    ab_ctx_clear(ctx);
+  }
   /* eval slopes are the derivative of eval values (central difference, step 1e-4 m, error O(step^2)) */
   if (r) {
     double o0[8], om[8], op[8], h = 1e-4, rr = 2.37, scale = 0;

@@ -234,6 +234,39 @@ if rc == 0 and rc2 == 0:
     for f in (cs, rs):
         os.remove(f)
 
+# --- --dump-matrices writes dofs.csv, the DOF map of the .mtx rows (issue 18): one row per matrix row, in order; and the
+# map is right: the rigid flap rotation about the hinge of the articulated blade built from it (w = r - e at the w rows,
+# w' = 1 at the w' rows) has x^T M x = the flap inertia about the hinge from `check` (integral m (r - e)^2 dr), plus the
+# sections' rotary inertia integral I_flap dr, 5e-5 of it here: tolerance 1e-4 (a wrong radius or name is off by far more)
+def read_mtx(f):
+    lines = [l for l in open(f) if not l.startswith("%")]
+    n, m, nnz = map(int, lines[0].split())
+    sym = "symmetric" in open(f).readline()
+    return n, m, sym, [(int(a), int(b), float(v)) for a, b, v in (l.split() for l in lines[1:])]
+rc, out, err = run("check", ex("articulated.yaml"), "--json")
+ib, e_hinge = (json.loads(out)["flap_inertia"], json.loads(out)["root_offset"]) if rc == 0 else (None, None)
+for element in ("timoshenko", "flt"):
+    dd = os.path.join(A.work, "dump_" + element)
+    rc, out, err = run("modes", ex("articulated.yaml"), "--element", element, "--modes", "2", "--dump-matrices", dd)
+    check(rc == 0 and "wrote " + os.path.join(dd, "dofs.csv") in err.splitlines(), "%s: dofs.csv written and announced" % element)
+    if rc != 0:
+        continue
+    dofs = list(_csv.DictReader(l for l in open(os.path.join(dd, "dofs.csv")) if not l.startswith("#")))
+    n, m, sym, ent = read_mtx(os.path.join(dd, "M.mtx"))
+    check(n == m == len(dofs) and [int(d["row"]) for d in dofs] == list(range(1, n + 1)),
+          "%s: dofs.csv has one row per matrix row, 1..%d (%d rows)" % (element, n, len(dofs)))
+    check(all(d["dof"] in ("u", "v", "w", "phi", "v'", "w'") for d in dofs) and
+          all((d["node"] == "") != (d["element"] == "") for d in dofs), "%s: DOF names and node/element columns" % element)
+    check(sorted(d["dof"] for d in dofs if d["node"] == "1") == ["phi", "v'", "w'"],
+          "%s: the hinge node keeps phi (pitch spring), v', w'" % element)
+    x = {int(d["row"]): (float(d["r"]) - e_hinge if d["dof"] == "w" else 1.0) for d in dofs if d["dof"] in ("w", "w'")}
+    q = sum(x.get(i, 0) * v * x.get(j, 0) * (2 if sym and i != j else 1) for i, j, v in ent)
+    check(ib is not None and rel(q, ib) < 1e-4, "%s: rigid flap x^T M x %.6g vs flap inertia %.6g" % (element, q, ib))
+    check(element != "flt" or sum(d["node"] == "" for d in dofs) == 3 * json.loads(
+          run("modes", ex("articulated.yaml"), "--element", "flt", "--json", "--modes", "1")[1])["elements"],
+          "flt: three internal DOFs per element")
+    shutil.rmtree(dd)
+
 # --- bad-input catalogue: every case exits 1 with exactly its located messages and no numbers -------------------
 # tests/input/invalid/NN_what.yaml + NN_what.expect (one expected message per line, as the user sees them; an optional first
 # line "# status AB_E_..." names the library status, all of them input-class: exit 1). Run from the catalogue directory, as
