@@ -19,6 +19,8 @@ typedef struct ab_cli_common {
   const char *out_dir;  /* --out DIR (NULL = current directory) */
   const char *dump_dir; /* --dump-matrices DIR */
   int progress;         /* progress on stderr allowed (stderr is a terminal and not --quiet) */
+  int argc;             /* the command's arguments as given (after the command name), for the JSON's provenance */
+  char *const *argv;
 } ab_cli_common;
 
 /* Option access over argv (after the subcommand): options may appear anywhere; positional
@@ -55,8 +57,11 @@ void ab_cli_wrote(const ab_cli_common *c, const char *path);
 /* Join --out DIR and a file name into buf. */
 const char *ab_cli_out_path(const ab_cli_common *c, const char *name, char *buf, size_t n);
 
-/* Print a cJSON object to stdout (and free it). Declared with void* to keep cJSON out of this header. */
-void ab_cli_json_print(void *cjson_object);
+/* Print a cJSON object to stdout (and free it), with the run's provenance added: "version" (program version),
+ * "model_sha256" (SHA-256 of the bytes of the input file, the command's MODEL / FILE; null if it cannot be read) and
+ * "arguments" (the command's arguments as given: every option that shaped the result). Declared with void* to keep
+ * cJSON out of this header. */
+void ab_cli_json_print(const ab_cli_common *c, const char *input, void *cjson_object);
 
 /* Subcommands. */
 typedef int (*ab_cli_command_fn)(ab_ctx *ctx, ab_cli_args *args, const ab_cli_common *common);

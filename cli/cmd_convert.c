@@ -72,7 +72,7 @@ int ab_cli_convert(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
       st = AB_ERR(ctx, AB_E_NOMEM, "convert: out of memory building the JSON output");
       goto cleanup;
     }
-    ab_cli_json_print(o);
+    ab_cli_json_print(c, path, o);
   } else {
     printf("model     %s (%s)\n", path, m->format ? m->format : "?");
     printf("stations  %d, nodes %d, point masses %d\n", m->sections.n, m->n_nodes > 0 ? m->n_nodes : m->n_elements + 1,

@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "cli/cli.h"
+#include "cli/struct_common.h"
 #include "coupling/ab_runtime.h"
 
 int ab_cli_export(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
@@ -53,7 +54,7 @@ int ab_cli_export(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
       cJSON_AddStringToObject(j, "format", fmt);
       cJSON_AddNumberToObject(j, "modes", n);
       cJSON_AddNumberToObject(j, "states", 2 * n);
-      ab_cli_json_print(j);
+      ab_cli_json_print_model(c, path, model, j);
     } else {
       printf("export %s: %d modes, %d states (x = [q; q']), %s written to %s\n", path, n, 2 * n,
              eo.format == AB_COUPLING_EXPORT_JSON ? "JSON" : "MAT v5", out);

@@ -271,7 +271,7 @@ int ab_cli_hstudy(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
     cJSON_AddNumberToObject(o, "max_residual", sw->max_residual);
     cJSON_AddNumberToObject(o, "full_solves", sw->n_full);
     if (plot) cJSON_AddStringToObject(o, "plot", ab_cli_out_path(c, plot, buf, sizeof buf));
-    ab_cli_json_print(o);
+    ab_cli_json_print_model(c, path, model, o);
   } else {
     int nb = sw->n_branches;
     printf("%s\nstiffness-factor study at %.4g rad/s (%.4g rpm): frequencies in %s, branches tracked by MAC\n\n",

@@ -14,6 +14,7 @@
 
 #include "aero/ab_aero.h"
 #include "cli/cli.h"
+#include "cli/struct_common.h"
 #include "input/ab_input.h"
 
 static int model_from_name(const char *s, ab_aero_inflow_kind *k) {
@@ -113,7 +114,7 @@ int ab_cli_inflow(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
            cJSON_AddNumberToObject(s, "value", x[i]);
     }
     AB_CHECK(ok, AB_E_NOMEM, "inflow: out of memory building the JSON output");
-    ab_cli_json_print(o_json);
+    ab_cli_json_print_model(c, path, model, o_json);
     o_json = NULL;
   } else {
     printf("model        %s (%s)\n", ab_aero_inflow_name(f), path);

@@ -281,7 +281,7 @@ int ab_cli_modes(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
     cJSON_AddItemToObject(o, "modes", arr);
     if (shapes) cJSON_AddStringToObject(o, "shapes", ab_cli_out_path(c, shapes, buf, sizeof buf));
     if (plot) cJSON_AddStringToObject(o, "plot", ab_cli_out_path(c, plot, buf, sizeof buf));
-    ab_cli_json_print(o);
+    ab_cli_json_print_model(c, path, model, o);
   } else {
     printf("%s\n", model->name && model->name[0] ? model->name : path);
     if (coriolis)
@@ -415,7 +415,7 @@ int ab_cli_check(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
       for (int i = 0; i < ab_ctx_warning_count(ctx); i++)
         cJSON_AddItemToArray(w, cJSON_CreateString(ab_ctx_warning_get(ctx, i)->msg));
       cJSON_AddItemToObject(o, "warnings", w);
-      ab_cli_json_print(o);
+      ab_cli_json_print_model(c, path, model, o);
     } else {
       printf("%s: model is valid\n", path);
       printf("  blades                    %d\n", model->rotor.blades);

@@ -180,7 +180,7 @@ int ab_cli_polar(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
         st = AB_ERR(ctx, AB_E_NOMEM, "polar: out of memory building the JSON output");
         goto cleanup;
       }
-      ab_cli_json_print(o);
+      ab_cli_json_print(c, path, o);
     } else {
       printf("airfoil  %s (%s)\n", table->name, path);
       if (multi) {

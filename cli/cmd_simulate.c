@@ -5,6 +5,7 @@
 #include <stdio.h>
 
 #include "cli/cli.h"
+#include "cli/struct_common.h"
 #include "coupling/ab_coupling.h"
 
 int ab_cli_simulate(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
@@ -96,7 +97,7 @@ int ab_cli_simulate(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
       cJSON_AddStringToObject(j, "history", hpath);
     else
       cJSON_AddNullToObject(j, "history");
-    ab_cli_json_print(j);
+    ab_cli_json_print_model(c, path, model, j);
   } else {
     printf("simulate %s: %d revolutions, dpsi %.3f deg, %d steps, %d modes per blade, %s\n", path, revs,
            sum.dpsi / AB_DEG, sum.steps, bl->red->n, ab_coupling_integrator_name(ab_coupling_rotor_integrator(rot)));

@@ -5,6 +5,7 @@
 #include <stdio.h>
 
 #include "cli/cli.h"
+#include "cli/struct_common.h"
 #include "coupling/ab_coupling.h"
 
 /* Largest plausible thrust coefficient on disk area and tip speed: blade stall bounds CT / sigma near 0.12-0.15
@@ -95,7 +96,7 @@ int ab_cli_trim(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
       cJSON_AddNumberToObject(per, "change", tr.rev.change);
       cJSON_AddItemToObject(j, "periodic", per);
     }
-    ab_cli_json_print(j);
+    ab_cli_json_print_model(c, path, model, j);
   } else {
     printf("trim %s: %s after %d iterations (CT target %.6f)\n", path, tr.converged ? "converged" : "NOT converged",
            tr.iterations, ct);

@@ -15,6 +15,7 @@
 #include <unistd.h>
 
 #include "cli/cli.h"
+#include "coupling/ab_runtime.h"
 
 typedef struct command {
   const char *name;
@@ -322,8 +323,42 @@ ab_status ab_cli_mkdir_p(ab_ctx *ctx, const char *what, const char *dir) {
   return AB_OK;
 }
 
-void ab_cli_json_print(void *obj) {
-  char *s = cJSON_Print((cJSON *)obj);
+/* SHA-256 of a file's bytes (coupling's ab_coupling_sha256_hex); 0 when it cannot be read. */
+static int file_sha256(const char *path, char hex[65]) {
+  FILE *f = path ? fopen(path, "rb") : NULL;
+  unsigned char *buf = NULL;
+  size_t n = 0, cap = 0, got;
+  int ok = 0;
+  if (!f) return 0;
+  do {
+    if (n == cap) {
+      unsigned char *nb = realloc(buf, cap = cap ? 2 * cap : 65536);
+      if (!nb) goto done;
+      buf = nb;
+    }
+    got = fread(buf + n, 1, cap - n, f);
+    n += got;
+  } while (got > 0);
+  if (ferror(f)) goto done;
+  ab_coupling_sha256_hex(buf, n, hex);
+  ok = 1;
+done:
+  free(buf);
+  fclose(f);
+  return ok;
+}
+
+void ab_cli_json_print(const ab_cli_common *c, const char *input, void *obj) {
+  char hex[65], *s;
+  cJSON *o = obj, *args = cJSON_CreateArray();
+  cJSON_AddStringToObject(o, "version", AB_VERSION_STRING);
+  if (file_sha256(input, hex))
+    cJSON_AddStringToObject(o, "model_sha256", hex);
+  else
+    cJSON_AddNullToObject(o, "model_sha256");
+  for (int i = 0; i < c->argc; i++) cJSON_AddItemToArray(args, cJSON_CreateString(c->argv[i]));
+  cJSON_AddItemToObject(o, "arguments", args);
+  s = cJSON_Print(o);
   if (s) {
     fputs(s, stdout);
     fputc('\n', stdout);
@@ -394,6 +429,8 @@ int main(int argc, char **argv) {
   args.argc = argc - 2;
   args.argv = argv + 2;
   args.used = calloc((size_t)args.argc + 1, 1);
+  common.argc = args.argc;
+  common.argv = args.argv;
   if (!args.used) {
     fprintf(stderr, "aeroblade: error: out of memory\n");
     ab_ctx_destroy(&ctx);

@@ -144,6 +144,14 @@ void *ab_cli_factors_json(const ab_input_model *m) {
   return f;
 }
 
+void ab_cli_json_print_model(const ab_cli_common *c, const char *path, const ab_input_model *m, void *obj) {
+  cJSON *o = obj;
+  if (!cJSON_HasObjectItem(o, "stiffness_factor"))
+    cJSON_AddNumberToObject(o, "stiffness_factor", m->structure.stiffness_factor);
+  if (!cJSON_HasObjectItem(o, "factors")) cJSON_AddItemToObject(o, "factors", ab_cli_factors_json(m));
+  ab_cli_json_print(c, path, o);
+}
+
 void *ab_cli_mode_json(int n, const char *label, int kind, double omega, double zeta, const double *energy,
                        double Omega, double residual) {
   cJSON *o = cJSON_CreateObject(), *e = cJSON_CreateObject();

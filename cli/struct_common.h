@@ -25,6 +25,9 @@ const char *ab_cli_kind_name(int kind);
 /* The model's per-direction stiffness, mass and damping factors (after command-line overrides) as a cJSON object
  * {"flap", "lag", "torsion", "axial", "mass", "damping"}. */
 void *ab_cli_factors_json(const ab_input_model *m);
+/* ab_cli_json_print for a command on a model: adds, unless the command set them, "stiffness_factor" (the model's H)
+ * and "factors" (ab_cli_factors_json), then the provenance. */
+void ab_cli_json_print_model(const ab_cli_common *c, const char *path, const ab_input_model *m, void *cjson_object);
 /* One mode as a cJSON object (spec/cli.md "modes" entry); energy has AB_BEAM_NKIND fractions; residual < 0 omitted. */
 void *ab_cli_mode_json(int n, const char *label, int kind, double omega, double zeta, const double *energy,
                        double Omega, double residual);

@@ -267,6 +267,36 @@ for element in ("timoshenko", "flt"):
           "flt: three internal DOFs per element")
     shutil.rmtree(dd)
 
+# --- every command's --json carries its provenance (issue 18): "version" (= --version), "model_sha256" (SHA-256 of the
+# input file's bytes), "arguments" (the command line after the command name, every option as given), and for the
+# commands on a model the factors that shaped it (with --H-flap / --mass-factor given, they show)
+import hashlib
+version = run("--version")[1].split()[1]
+prov_dir = os.path.join(A.work, "prov")
+for name, args in [
+        ("modes", ("modes", ex("uniform_beam.yaml"), "--modes", "2", "--rpm", "30")),
+        ("check", ("check", ex("bo105.yaml"))),
+        ("fan", ("fan", ex("uniform_beam.yaml"), "--rpm", "0:60:3", "--modes", "2")),
+        ("hstudy", ("hstudy", ex("uniform_beam.yaml"), "--H", "1,2", "--modes", "2", "--H-flap", "2", "--mass-factor", "1.1")),
+        ("simulate", ("simulate", ex("ghm.yaml"), "--revs", "1")),
+        ("trim", ("trim", ex("ghm.yaml"), "--ct", "0.006")),
+        ("inflow", ("inflow", ex("ghm.yaml"), "--ct", "0.006")),
+        ("export", ("export", ex("ghm.yaml"), "--format", "json", "-o", "g.json", "--out", prov_dir)),
+        ("polar", ("polar", airfoil, "--alpha", "3", "--mach", "0.3")),
+        ("convert", ("convert", bmi, "-o", prov_dir))]:
+    rc, out, err = run(*(args + ("--json", "--quiet")))
+    j = json.loads(out) if rc == 0 else {}
+    sha = hashlib.sha256(open(args[1], "rb").read()).hexdigest()
+    check(rc == 0 and j.get("version") == version and j.get("model_sha256") == sha and
+          j.get("arguments") == list(args[1:]) + ["--json", "--quiet"],
+          "%s --json provenance: version %s, model_sha256 %s, arguments %s (exit %d: %s)"
+          % (name, j.get("version"), j.get("model_sha256"), j.get("arguments"), rc, err.strip()))
+    if name not in ("polar", "convert"):
+        want = {"flap": 2, "lag": 1, "torsion": 1, "axial": 1, "mass": 1.1, "damping": 1} if name == "hstudy" else \
+               {"flap": 1, "lag": 1, "torsion": 1, "axial": 1, "mass": 1, "damping": 1}
+        check(j.get("factors") == want and "stiffness_factor" in j, "%s --json factors %s" % (name, j.get("factors")))
+shutil.rmtree(prov_dir, ignore_errors=True)
+
 # --- bad-input catalogue: every case exits 1 with exactly its located messages and no numbers -------------------
 # tests/input/invalid/NN_what.yaml + NN_what.expect (one expected message per line, as the user sees them; an optional first
 # line "# status AB_E_..." names the library status, all of them input-class: exit 1). Run from the catalogue directory, as
