@@ -156,7 +156,7 @@ int ab_cli_fan(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
     return 1;
   }
   AB_TRY(ab_input_model_read(ctx, path, &model));
-  if (model->reduction.modes > 0) n_modes = model->reduction.modes;
+  n_modes = ab_cli_default_modes(model, n_modes);
   {
     int have_rpm = ab_cli_opt_str(a, "rpm", &rpm_s), have_om = ab_cli_opt_str(a, "omega", &om_s);
     if (have_rpm && have_om) {

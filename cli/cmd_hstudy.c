@@ -156,7 +156,7 @@ int ab_cli_hstudy(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
     return 1;
   }
   AB_TRY(ab_input_model_read(ctx, path, &model));
-  if (model->reduction.modes > 0) n_modes = model->reduction.modes;
+  n_modes = ab_cli_default_modes(model, n_modes);
   if (parse_H(ctx, a, &H, &nH)) goto cleanup;
   if (ab_cli_struct_opts_parse(ctx, a, model, &so)) goto cleanup;
   if (factor_opt(ctx, a, "H-flap", &model->structure.f_flap) || factor_opt(ctx, a, "H-lag", &model->structure.f_lag) ||

@@ -202,7 +202,7 @@ int ab_cli_modes(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
     return 1;
   }
   AB_TRY(ab_input_model_read(ctx, path, &model));
-  if (model->reduction.modes > 0) n_modes = model->reduction.modes;
+  n_modes = ab_cli_default_modes(model, n_modes);
   if (ab_cli_struct_opts_parse(ctx, a, model, &so)) goto cleanup;
   r = ab_cli_opt_int(ctx, a, "modes", &n_modes);
   if (r < 0) goto cleanup;

@@ -133,6 +133,10 @@ cleanup:
   return st;
 }
 
+int ab_cli_default_modes(const ab_input_model *m, int fallback) {
+  return m->reduction.modes > 0 ? m->reduction.modes : m->modes_print > 0 ? m->modes_print : fallback;
+}
+
 void *ab_cli_factors_json(const ab_input_model *m) {
   cJSON *f = cJSON_CreateObject();
   cJSON_AddNumberToObject(f, "flap", m->structure.f_flap);

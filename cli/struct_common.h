@@ -22,6 +22,9 @@ ab_status ab_cli_check_torsion_inertia(ab_ctx *ctx, const ab_input_model *m);
  * r, dof, kind of every row of the matrices), each announced (ab_cli_wrote). */
 ab_status ab_cli_dump_matrices(ab_ctx *ctx, const ab_cli_common *c, const ab_beam *b, const char *dir);
 const char *ab_cli_kind_name(int kind);
+/* Default number of modes of a modal command (before --modes): the model's reduction.modes, else a .bmi's modepr
+ * (the modes BModes prints), else fallback. */
+int ab_cli_default_modes(const ab_input_model *m, int fallback);
 /* The model's per-direction stiffness, mass and damping factors (after command-line overrides) as a cJSON object
  * {"flap", "lag", "torsion", "axial", "mass", "damping"}. */
 void *ab_cli_factors_json(const ab_input_model *m);

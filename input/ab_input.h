@@ -185,6 +185,10 @@ typedef struct ab_input_model {
 
   ab_input_structure structure;
 
+  int modes_print; /* BModes modepr (.bmi only; 0 = not given): the number of modes BModes prints, the default
+                      number of modes of the modal commands (modes, fan, hstudy) when neither --modes nor a
+                      reduction block gives one */
+
   struct {
     int modes;          /* modes kept (0 = not given) */
     double max_per_rev; /* or a per-rev cut-off (0 = not given) */

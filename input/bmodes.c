@@ -425,7 +425,7 @@ static const struct {
 
 typedef struct bmi {
   char *title;
-  int beam_type, hub_conn, id_mat, nselt;
+  int beam_type, hub_conn, id_mat, nselt, modepr;
   double rot_rpm, rpm_mult, radius, hub_rad, precone, bl_thp;
   double tip_mass, cm_loc, cm_axial, ixx, iyy, izz, ixy, izx, iyz;
   double mult[N_MULT];
@@ -541,11 +541,8 @@ static ab_status parse_main(rd *r, bmi *b) {
            b->hub_conn == 2 ? "free-free" : "axial and torsion constraints only");
   else if (ok && b->hub_conn != 1)
     rd_err(r, b->l_conn, col, "hub_conn must be 1 (cantilevered), got %d", b->hub_conn);
-  {
-    int modepr;
-    AB_TRY(rd_int(r, "modepr", "number of modes to be printed", &modepr, &ok, &ln, &col));
-    if (ok && modepr < 1) rd_err(r, ln, col, "modepr must be a positive integer, got %d", modepr);
-  }
+  AB_TRY(rd_int(r, "modepr", "number of modes to be printed", &b->modepr, &ok, &ln, &col));
+  if (ok && b->modepr < 1) rd_err(r, ln, col, "modepr must be a positive integer, got %d", b->modepr);
   AB_TRY(rd_bool(r, "TabDelim", "tab-delimited output tables"));
   AB_TRY(rd_bool(r, "mid_node_tw", "output twist at mid-nodes"));
   /* tip mass */
@@ -917,6 +914,7 @@ ab_status ab_input_bmodes_read(ab_ctx *ctx, const char *path, ab_input_model **m
   m->rotor.blades = 1; /* a .bmi describes one blade; BModes has no blade count */
   m->rotor.radius = b.radius;
   m->rotor.omega = b.rot_rpm * b.rpm_mult * AB_RPM;
+  m->modes_print = b.modepr;             /* BModes prints modepr modes: the modal commands' default count */
   m->rotor.precone = b.precone * AB_DEG; /* positive toward the thrust (downwind) side in both codes */
   m->rotor.loc = rd_loc(&r, b.l_radius, 1);
   m->rotor.omega_loc = rd_loc(&r, b.l_rpm, 1);

@@ -297,6 +297,21 @@ for name, args in [
         check(j.get("factors") == want and "stiffness_factor" in j, "%s --json factors %s" % (name, j.get("factors")))
 shutil.rmtree(prov_dir, ignore_errors=True)
 
+# --- a .bmi's modepr (number of modes BModes prints) is the default number of modes (issue 18): Test01 says 20, the
+# NREL 5-MW blade 12; --modes still wins; a YAML model without a reduction block keeps the default 10
+for f, want in (("Test01_nonunif_blade.bmi", 20), ("nrel5mw_blade.bmi", 12)):
+    path = os.path.join(A.tests, "reference", "bmodes", f)
+    line = [l for l in open(path) if "modepr" in l][0]
+    rc, out, err = run("modes", path, "--json")
+    check(rc == 0 and int(line.split()[0]) == want and len(json.loads(out)["modes"]) == want,
+          "modes %s: modepr %s -> %s modes" % (f, line.split()[0], len(json.loads(out)["modes"]) if rc == 0 else err))
+rc, out, err = run("modes", bmi, "--modes", "3", "--json")
+check(rc == 0 and len(json.loads(out)["modes"]) == 3, "--modes 3 overrides modepr")
+rc, out, err = run("modes", ex("uniform_beam.yaml"), "--json")
+check(rc == 0 and len(json.loads(out)["modes"]) == 10, "YAML model: default 10 modes")
+rc, out, err = run("fan", bmi, "--rpm", "0:60:3", "--json")
+check(rc == 0 and len(json.loads(out)["branches"]) == 20, "fan on a .bmi: modepr branches")
+
 # --- bad-input catalogue: every case exits 1 with exactly its located messages and no numbers -------------------
 # tests/input/invalid/NN_what.yaml + NN_what.expect (one expected message per line, as the user sees them; an optional first
 # line "# status AB_E_..." names the library status, all of them input-class: exit 1). Run from the catalogue directory, as

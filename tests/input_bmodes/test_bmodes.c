@@ -122,6 +122,7 @@ static void test_test01(ab_ctx *ctx) {
   if (!m) return;
   s = &m->sections;
   AB_TEST_CHECK(strcmp(m->format, "bmi") == 0, "format %s", m->format);
+  AB_TEST_CHECK(m->modes_print == 20, "modepr 20 (line 14) -> modes_print %d", m->modes_print);
   AB_TEST_CHECK(strcmp(m->name, "Sample non-uniform blade") == 0, "title -> name: \"%s\"", m->name);
   AB_TEST_CHECK(m->rotor.blades == 1, "blades %d", m->rotor.blades);
   AB_TEST_NEAR(m->rotor.radius, 35.0, 0.0, "radius (line 9)");
