@@ -3,15 +3,24 @@
 
     python3 read_export.py EXPORT.mat [--omega RAD_S]
 
+Needs NumPy and SciPy (Debian: apt-get install python3-scipy, which brings python3-numpy); without them it says so and
+exits 77 (the "skipped" status of ctest and automake).
+
 x = [q; q'] (q: mass-normalised modal coordinates), u = generalised modal forces,
 x' = A x + B u, y = C x + D u (spec/export-format.md; outputs named in ss_outputs).
 K(Omega) = H Ke + Omega^2 Komega rebuilds the stiffness at another rotor speed (gyroplane, run-up).
 SPDX-License-Identifier: GPL-2.0-or-later"""
 import argparse
+import sys
 
-import numpy as np
-import scipy.io as sio
-import scipy.linalg as sl
+try:
+    import numpy as np
+    import scipy.io as sio
+    import scipy.linalg as sl
+except ImportError as e:
+    sys.stderr.write("read_export.py: needs NumPy and SciPy (%s); on Debian: apt-get install python3-scipy "
+                     "(with python3-numpy), then run it with that Python (/usr/bin/python3)\n" % e)
+    sys.exit(77)
 
 ap = argparse.ArgumentParser()
 ap.add_argument("export")

@@ -160,6 +160,18 @@ fm = os.path.join(args.examples, "flightmodel")
 r = subprocess.run([sys.executable, os.path.join(fm, "read_export.py"), "ghm.mat", "--omega", "45"],
                    capture_output=True, text=True)
 check(r.returncode == 0 and "1L" not in r.stderr and "frequencies" in r.stdout, "read_export.py runs: %s" % r.stderr[-300:])
+# without NumPy/SciPy it says what it needs and exits 77 (skip), not with a traceback: a numpy that fails to import is
+# put first on the path
+nonp = os.path.join(os.getcwd(), "no_numpy")
+os.makedirs(os.path.join(nonp, "numpy"), exist_ok=True)
+open(os.path.join(nonp, "numpy", "__init__.py"), "w").write("raise ImportError('No module named numpy')\n")
+r = subprocess.run([sys.executable, os.path.join(fm, "read_export.py"), "ghm.mat"], capture_output=True, text=True,
+                   env=dict(os.environ, PYTHONPATH=nonp))
+check(r.returncode == 77 and r.stdout == "" and "Traceback" not in r.stderr and
+      r.stderr.startswith("read_export.py: needs NumPy and SciPy (No module named numpy); on Debian: apt-get install "
+                          "python3-scipy"), "read_export.py without NumPy: exit 77 with the hint (%d: %s)"
+      % (r.returncode, r.stderr.strip()))
+shutil.rmtree(nonp)
 octave = shutil.which("octave-cli")
 if octave:
     code = ("addpath('%s'); ab = load_aeroblade('ghm.mat'); e = eig(ab.A); "
