@@ -62,6 +62,8 @@ const char *ab_cli_out_path(const ab_cli_common *c, const char *name, char *buf,
  * "arguments" (the command's arguments as given: every option that shaped the result). Declared with void* to keep
  * cJSON out of this header. */
 void ab_cli_json_print(const ab_cli_common *c, const char *input, void *cjson_object);
+/* SHA-256 of a file's bytes as 64 hex digits (coupling's ab_coupling_sha256_hex); 0 when it cannot be read. */
+int ab_cli_file_sha256(const char *path, char hex[65]);
 
 /* Subcommands. */
 typedef int (*ab_cli_command_fn)(ab_ctx *ctx, ab_cli_args *args, const ab_cli_common *common);

@@ -56,6 +56,7 @@ static ab_status fan_plot(ab_ctx *ctx, const ab_modal_sweep *sw, const char *pat
     se[b].x = x;
     se[b].y = y + (size_t)b * np;
     se[b].style = AB_PLOT_LINESPOINTS;
+    ab_cli_plot_series_look(b, &se[b]); /* distinct beyond eight branches */
   }
   lx[0] = x[0];
   lx[1] = x[np - 1];

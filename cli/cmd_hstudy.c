@@ -56,6 +56,7 @@ static ab_status hstudy_plot(ab_ctx *ctx, const ab_modal_sweep *sw, const char *
     se[b].x = sw->H;
     se[b].y = y + (size_t)b * np;
     se[b].style = AB_PLOT_LINESPOINTS;
+    ab_cli_plot_series_look(b, &se[b]); /* distinct beyond eight branches */
   }
   snprintf(ttl, sizeof ttl, "Stiffness-factor study: %s (%.4g rpm)", title, Omega / AB_RPM);
   {
@@ -93,6 +94,7 @@ static ab_status response_plots(ab_ctx *ctx, const ab_cli_common *c, const char 
       se[i].x = t + (size_t)i * n_out;
       se[i].y = (pass ? wd : w) + (size_t)i * n_out;
       se[i].style = AB_PLOT_LINES;
+      ab_cli_plot_series_look(i, &se[i]);
     }
     snprintf(ttl, sizeof ttl, "Tip flap %s from rest, stiffness factor H: %s", pass ? "velocity" : "displacement",
              title);

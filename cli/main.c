@@ -323,8 +323,7 @@ ab_status ab_cli_mkdir_p(ab_ctx *ctx, const char *what, const char *dir) {
   return AB_OK;
 }
 
-/* SHA-256 of a file's bytes (coupling's ab_coupling_sha256_hex); 0 when it cannot be read. */
-static int file_sha256(const char *path, char hex[65]) {
+int ab_cli_file_sha256(const char *path, char hex[65]) {
   FILE *f = path ? fopen(path, "rb") : NULL;
   unsigned char *buf = NULL;
   size_t n = 0, cap = 0, got;
@@ -352,7 +351,7 @@ void ab_cli_json_print(const ab_cli_common *c, const char *input, void *obj) {
   char hex[65], *s;
   cJSON *o = obj, *args = cJSON_CreateArray();
   cJSON_AddStringToObject(o, "version", AB_VERSION_STRING);
-  if (file_sha256(input, hex))
+  if (ab_cli_file_sha256(input, hex))
     cJSON_AddStringToObject(o, "model_sha256", hex);
   else
     cJSON_AddNullToObject(o, "model_sha256");

@@ -153,6 +153,14 @@ void ab_cli_json_print_model(const ab_cli_common *c, const char *path, const ab_
   if (!cJSON_HasObjectItem(o, "stiffness_factor"))
     cJSON_AddNumberToObject(o, "stiffness_factor", m->structure.stiffness_factor);
   if (!cJSON_HasObjectItem(o, "factors")) cJSON_AddItemToObject(o, "factors", ab_cli_factors_json(m));
+  if (m->sections.path && strcmp(m->sections.path, path) != 0) { /* the section table's own file shaped it too */
+    char hex[65];
+    cJSON_AddStringToObject(o, "sections_file", m->sections.path);
+    if (ab_cli_file_sha256(m->sections.path, hex))
+      cJSON_AddStringToObject(o, "sections_sha256", hex);
+    else
+      cJSON_AddNullToObject(o, "sections_sha256");
+  }
   ab_cli_json_print(c, path, o);
 }
 

@@ -295,6 +295,11 @@ for name, args in [
         want = {"flap": 2, "lag": 1, "torsion": 1, "axial": 1, "mass": 1.1, "damping": 1} if name == "hstudy" else \
                {"flap": 1, "lag": 1, "torsion": 1, "axial": 1, "mass": 1, "damping": 1}
         check(j.get("factors") == want and "stiffness_factor" in j, "%s --json factors %s" % (name, j.get("factors")))
+    if name == "check":  # bo105.yaml reads its section table from bo105_sections.csv: that file's hash too
+        csvf = ex("bo105_sections.csv")
+        check(j.get("sections_sha256") == hashlib.sha256(open(csvf, "rb").read()).hexdigest() and
+              os.path.samefile(j.get("sections_file"), csvf), "check --json: sections_file and sections_sha256 (%s)"
+              % j.get("sections_sha256"))
 shutil.rmtree(prov_dir, ignore_errors=True)
 
 # --- a .bmi's modepr (number of modes BModes prints) is the default number of modes (issue 18): Test01 says 20, the
