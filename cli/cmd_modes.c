@@ -104,18 +104,18 @@ cleanup:
   return st;
 }
 
-/* Scale y[0..n) so its peak magnitude is exactly 1 with the peak positive; 0 if y is all zero. */
-static double scale_to_peak(int n, double *y) {
-  double big = 0, sgn = 1;
+/* Largest |y| over the n samples; *sgn the sign of y there. */
+static double peak_abs(int n, const double *y, double *sgn) {
+  double big = 0;
+  *sgn = 1;
   for (int i = 0; i < n; i++)
-    if (fabs(y[i]) > big) big = fabs(y[i]), sgn = y[i] >= 0 ? 1 : -1;
-  if (big > 0)
-    for (int i = 0; i < n; i++) y[i] *= sgn / big;
+    if (fabs(y[i]) > big) big = fabs(y[i]), *sgn = y[i] >= 0 ? 1 : -1;
   return big;
 }
 
 /* Mode shapes versus radius in three panels (flap w, lag v, torsion phi). In each panel a mode's curve is scaled so
- * that its peak magnitude over the plotted samples is exactly 1; a component with less than AB_CLI_SHAPE_MIN_ENERGY
+ * that its peak magnitude over the plotted samples is exactly 1, with one sign per mode (its dominant component
+ * peaks at +1; the others keep their sign relative to it); a component with less than AB_CLI_SHAPE_MIN_ENERGY
  * of the mode's kinetic energy is left out of its panel (rounding noise scaled to 1 would look like a mode), and a
  * secondary component's legend gives its energy share. Every mode keeps one colour and dash in all panels. */
 #define AB_CLI_SHAPE_MIN_ENERGY 1e-3
@@ -132,7 +132,6 @@ static ab_status plot_shapes(ab_ctx *ctx, const ab_beam *b, const ab_modal_resul
   /* fixed margins: the three panels share one radius axis whatever their legends' widths */
   const char *margins = "set lmargin at screen 0.08\nset rmargin at screen 0.73";
   static const ab_beam_kind kind[3] = {AB_BEAM_KIND_FLAP, AB_BEAM_KIND_LAG, AB_BEAM_KIND_TORSION};
-  static const char *kname[3] = {"flap", "lag", "torsion"};
   AB_TRY(shape_samples(ctx, b, &r, &np));
   AB_ALLOC(val, (size_t)3 * nm * np);
   AB_ALLOC(s_node, nn);
@@ -142,10 +141,18 @@ static ab_status plot_shapes(ab_ctx *ctx, const ab_beam *b, const ab_modal_resul
   for (int k = 0; k < nm; k++) {
     double *v = val + (size_t)3 * k * np;
     const double *en = res->energy + (size_t)k * AB_BEAM_NKIND;
+    int cd = 0; /* the dominant component: the mode's kind, else (axial) the plotted one with most energy */
+    double sd, sc, big;
     AB_TRY(shape_values(ctx, b, res->shape + (size_t)k * res->n_dof, r, np, v, s_node, s_elem));
+    for (int c = 1; c < 3; c++)
+      if (kind[c] == res->kind[k] || (kind[cd] != res->kind[k] && en[kind[c]] > en[kind[cd]])) cd = c;
+    peak_abs(np, v + (size_t)cd * np, &sd);
     for (int c = 0; c < 3; c++) {
       ab_plot_series *e;
-      if (en[kind[c]] < AB_CLI_SHAPE_MIN_ENERGY || scale_to_peak(np, v + (size_t)c * np) == 0) continue;
+      double *y = v + (size_t)c * np;
+      big = peak_abs(np, y, &sc);
+      if (en[kind[c]] < AB_CLI_SHAPE_MIN_ENERGY || big == 0) continue;
+      for (int i = 0; i < np; i++) y[i] = y[i] / big * sd; /* divided first: exactly +-1 at the peak */
       e = &se[(size_t)c * nm + ns[c]++];
       snprintf(hz, sizeof hz, "%#.3g", res->omega[k] / (2 * AB_PI));
       if (hz[strlen(hz) - 1] == '.') hz[strlen(hz) - 1] = 0; /* 3 digits: "54.0", "107" */
@@ -153,7 +160,7 @@ static ab_status plot_shapes(ab_ctx *ctx, const ab_beam *b, const ab_modal_resul
         snprintf(leg[(size_t)c * nm + k], sizeof leg[0], "%s %s Hz", res->label[k], hz);
       else
         snprintf(leg[(size_t)c * nm + k], sizeof leg[0], "%s %s Hz (%.2g %% %s)", res->label[k], hz, 100 * en[kind[c]],
-                 kname[c]);
+                 ab_cli_kind_name(kind[c]));
       e->title = leg[(size_t)c * nm + k];
       e->n = np;
       e->x = r;

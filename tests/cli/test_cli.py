@@ -187,8 +187,10 @@ for model in ("bo105.yaml", "nrel5mw.yaml"):
         continue
     modes = json.loads(p.stdout)["modes"]
     peaks = [max(abs(y) for _, y in d) for d in blocks.values()]
-    check(len(blocks) >= 10 and all(abs(pk - 1) <= 1e-15 for pk in peaks),
+    check(len(blocks) >= 10 and all(pk == 1 for pk in peaks),
           "%s: every plotted curve peaks at magnitude 1 (%d curves, peaks %g..%g)" % (model, len(blocks), min(peaks), max(peaks)))
+    dom = [max(y for _, y in blocks[k]) for k, _, _, t in looks if "(" not in t]  # a mode's own component: +1
+    check(len(dom) == 10 and all(pk == 1 for pk in dom), "%s: each mode's dominant component peaks at +1" % model)
     look = {}
     for _, dt, lc, title in looks:
         look.setdefault(title.split()[0], set()).add((dt, lc))
