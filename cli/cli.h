@@ -14,11 +14,13 @@
 #include "core/ab_core.h"
 
 typedef struct ab_cli_common {
-  int json;            /* --json */
-  int quiet;           /* --quiet */
-  const char *out_dir; /* --out DIR (NULL = current directory) */
-  const char *dump_dir;/* --dump-matrices DIR */
-  int progress;        /* progress on stderr allowed (stderr is a terminal and not --quiet) */
+  int json;             /* --json */
+  int quiet;            /* --quiet */
+  const char *out_dir;  /* --out DIR (NULL = current directory) */
+  const char *dump_dir; /* --dump-matrices DIR */
+  int progress;         /* progress on stderr allowed (stderr is a terminal and not --quiet) */
+  int argc;             /* the command's arguments as given (after the command name), for the JSON's provenance */
+  char *const *argv;
 } ab_cli_common;
 
 /* Option access over argv (after the subcommand): options may appear anywhere; positional
@@ -50,11 +52,18 @@ int ab_cli_unused(ab_ctx *ctx, ab_cli_args *a);
 /* mkdir -p: create dir and any missing parents (an existing directory is fine). AB_E_IO with
  * "<what>: cannot create directory DIR: <reason>" when a part exists as a file or cannot be made. */
 ab_status ab_cli_mkdir_p(ab_ctx *ctx, const char *what, const char *dir);
+/* Announce a file just written: "wrote PATH" on stderr, unless --quiet (every command, every file). */
+void ab_cli_wrote(const ab_cli_common *c, const char *path);
 /* Join --out DIR and a file name into buf. */
 const char *ab_cli_out_path(const ab_cli_common *c, const char *name, char *buf, size_t n);
 
-/* Print a cJSON object to stdout (and free it). Declared with void* to keep cJSON out of this header. */
-void ab_cli_json_print(void *cjson_object);
+/* Print a cJSON object to stdout (and free it), with the run's provenance added: "version" (program version),
+ * "model_sha256" (SHA-256 of the bytes of the input file, the command's MODEL / FILE; null if it cannot be read) and
+ * "arguments" (the command's arguments as given: every option that shaped the result). Declared with void* to keep
+ * cJSON out of this header. */
+void ab_cli_json_print(const ab_cli_common *c, const char *input, void *cjson_object);
+/* SHA-256 of a file's bytes as 64 hex digits (coupling's ab_coupling_sha256_hex); 0 when it cannot be read. */
+int ab_cli_file_sha256(const char *path, char hex[65]);
 
 /* Subcommands. */
 typedef int (*ab_cli_command_fn)(ab_ctx *ctx, ab_cli_args *args, const ab_cli_common *common);

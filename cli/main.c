@@ -4,6 +4,7 @@
  *   aeroblade <command> MODEL [options]      (../shared/spec/cli.md)
  * Exit status: 0 success; 1 bad input or usage; 2 numerical failure; 3 internal error. */
 #define _POSIX_C_SOURCE 200809L
+#include <cjson/cJSON.h>
 #include <errno.h>
 #include <limits.h>
 #include <math.h>
@@ -13,9 +14,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include <cjson/cJSON.h>
-
 #include "cli/cli.h"
+#include "coupling/ab_runtime.h"
 
 typedef struct command {
   const char *name;
@@ -29,11 +29,16 @@ static const command commands[] = {
     {"modes", ab_cli_modes,
      "aeroblade modes MODEL [--rpm X | --omega X] [--modes N] [--element timoshenko|flt] [--elements N] [--H X]\n"
      "                      [--coriolis] [--shapes FILE.csv] [--plot FILE.png|.svg|.pdf] [--dump-matrices DIR]\n"
-     "                      [--method arpack|dense] [--json]",
+     "                      [--method arpack|dense] [--json]\n"
+     "  --shapes: CSV of the shapes at the nodes; complex (gyroscopic/damped) modes add imaginary parts as *_im "
+     "columns\n"
+     "  --plot: flap w, lag v and torsion phi against radius, each curve scaled to peak magnitude 1, the legend\n"
+     "  giving label and frequency (and the energy share of a secondary component)",
      "rotating natural frequencies and mode shapes", 0},
     {"fan", ab_cli_fan,
      "aeroblade fan MODEL --rpm FROM:TO:N [--modes N] [--element timoshenko|flt] [--elements N] [--H X]\n"
-     "                    [--plot FILE.png|.svg|.pdf] [--per-rev] [--json]",
+     "                    [--plot FILE.png|.svg|.pdf] [--per-rev] [--json]\n"
+     "  --per-rev: frequencies as omega / rotor speed, in the table and on the plot's axis",
      "fan (Campbell) diagram: frequencies over a rotor-speed sweep, MAC-tracked branches, per-rev crossings", 0},
     {"hstudy", ab_cli_hstudy,
      "aeroblade hstudy MODEL --H 0.5,0.75,1,1.5,2|FROM:TO:N [--rpm X] [--modes N] [--H-flap X] [--H-lag X]\n"
@@ -81,8 +86,8 @@ static void usage(FILE *f) {
           "\ncommon options:\n"
           "  --json              one JSON object on stdout (schemas: spec/cli.md)\n"
           "  --out DIR           directory for output files (CSV, plots, exports); created if missing\n"
-          "  --dump-matrices DIR write the constrained global matrices (Matrix Market)\n"
-          "  --quiet             no progress on stderr\n"
+          "  --dump-matrices DIR write the constrained global matrices (Matrix Market) and their DOF map dofs.csv\n"
+          "  --quiet             no progress and no \"wrote FILE\" lines on stderr\n"
           "  --help              this text, or a command's options: aeroblade <command> --help\n"
           "  --version           print the version\n\n"
           "MODEL is an aeroblade YAML model (spec/input-format.md) or an NREL BModes .bmi file.\n"
@@ -90,6 +95,10 @@ static void usage(FILE *f) {
 }
 
 /* ---- option helpers (cli.h) --------------------------------------------------------------------- */
+
+void ab_cli_wrote(const ab_cli_common *c, const char *path) {
+  if (!c->quiet) fprintf(stderr, "wrote %s\n", path);
+}
 
 /* "--name", "--name=value", or for one-letter names "-n". */
 static int match(const char *arg, const char *name, const char **eqval) {
@@ -320,8 +329,41 @@ ab_status ab_cli_mkdir_p(ab_ctx *ctx, const char *what, const char *dir) {
   return AB_OK;
 }
 
-void ab_cli_json_print(void *obj) {
-  char *s = cJSON_Print((cJSON *)obj);
+int ab_cli_file_sha256(const char *path, char hex[65]) {
+  FILE *f = path ? fopen(path, "rb") : NULL;
+  unsigned char *buf = NULL;
+  size_t n = 0, cap = 0, got;
+  int ok = 0;
+  if (!f) return 0;
+  do {
+    if (n == cap) {
+      unsigned char *nb = realloc(buf, cap = cap ? 2 * cap : 65536);
+      if (!nb) goto done;
+      buf = nb;
+    }
+    got = fread(buf + n, 1, cap - n, f);
+    n += got;
+  } while (got > 0);
+  if (ferror(f)) goto done;
+  ab_coupling_sha256_hex(buf, n, hex);
+  ok = 1;
+done:
+  free(buf);
+  fclose(f);
+  return ok;
+}
+
+void ab_cli_json_print(const ab_cli_common *c, const char *input, void *obj) {
+  char hex[65], *s;
+  cJSON *o = obj, *args = cJSON_CreateArray();
+  cJSON_AddStringToObject(o, "version", AB_VERSION_STRING);
+  if (ab_cli_file_sha256(input, hex))
+    cJSON_AddStringToObject(o, "model_sha256", hex);
+  else
+    cJSON_AddNullToObject(o, "model_sha256");
+  for (int i = 0; i < c->argc; i++) cJSON_AddItemToArray(args, cJSON_CreateString(c->argv[i]));
+  cJSON_AddItemToObject(o, "arguments", args);
+  s = cJSON_Print(o);
   if (s) {
     fputs(s, stdout);
     fputc('\n', stdout);
@@ -392,6 +434,8 @@ int main(int argc, char **argv) {
   args.argc = argc - 2;
   args.argv = argv + 2;
   args.used = calloc((size_t)args.argc + 1, 1);
+  common.argc = args.argc;
+  common.argv = args.argv;
   if (!args.used) {
     fprintf(stderr, "aeroblade: error: out of memory\n");
     ab_ctx_destroy(&ctx);

@@ -144,9 +144,13 @@ for name, args, written in [
         ("polar", ("polar", airfoil, "--alpha", "0:10:3", "--mach", "0.3", "--plot", "p.svg"), "p.svg"),
         ("convert", ("convert", bmi), "Test01_nonunif_blade.yaml")]:
     d = os.path.join(outroot, name, "two", "levels")
-    rc, out, err = run(*(args + ("--out", d, "--quiet")))
+    rc, out, err = run(*(args + ("--out", d)))
     check(rc == 0 and os.path.isfile(os.path.join(d, written)),
           "%s --out %s: directory created, %s written in it (exit %d: %s)" % (name, d, written, rc, err.strip()))
+    # every command announces each file it writes on stderr (issue 18), unless --quiet
+    check("wrote " + os.path.join(d, written) in err.splitlines(), "%s announces %s on stderr: %s" % (name, written, err))
+    rc, out, err = run(*(args + ("--out", d, "--quiet")))
+    check(rc == 0 and "wrote" not in err, "%s --quiet: no announcement (%s)" % (name, err.strip()))
 rc, out, err = run("polar", airfoil, "--alpha", "3", "--mach", "0.3", "--out", os.path.join(outroot, "polar", "two"))
 check(rc == 0 and "CL" in out, "--out on an existing directory is fine (exit %d: %s)" % (rc, err.strip()))
 blocker = os.path.join(outroot, "a_file")
@@ -156,6 +160,164 @@ check(rc == 1 and err.strip() == "aeroblade: error: --out: cannot create directo
       and out == "", "--out under a file: exit 1 with the reason (got %d: %s)" % (rc, err.strip()))
 rc, out, err = run("trim", ex("ghm.yaml"), "--ct", "0.006", "--out", os.path.join(outroot, "trim"))
 check(rc == 0 and not os.path.exists(os.path.join(outroot, "trim")), "trim writes no file: its --out is not created")
+
+# --- modes --plot (issue 18): every curve peaks at exactly 1, every mode its own colour+dash in every panel, the legend
+# carries the frequency, torsion smooth (no kinks at the nodes). The picture's gnuplot script is kept through
+# AEROBLADE_PLOT_SCRIPT and its datablocks read back.
+import re
+def plot_script(args, png):
+    script = os.path.join(A.work, os.path.basename(png) + ".gp")
+    for f in (png, script):
+        if os.path.exists(f):
+            os.remove(f)
+    p = subprocess.run([A.cli] + list(args) + ["--plot", png], capture_output=True, text=True, timeout=300,
+                       env=dict(os.environ, AEROBLADE_PLOT_SCRIPT=script))
+    txt = open(script).read() if os.path.exists(script) else ""
+    blocks = {m.group(1): [tuple(map(float, l.split())) for l in m.group(2).strip().splitlines()]
+              for m in re.finditer(r"^\$(p\d+d\d+) << EOD\n(.*?)^EOD", txt, re.S | re.M)}
+    looks = re.findall(r"\$(p\d+d\d+) using 1:2 with lines lw 2 dt (\d+) lc (\d+) title \"([^\"]*)\"", txt)
+    return p, blocks, looks
+for model in ("bo105.yaml", "nrel5mw.yaml"):
+    png = os.path.join(A.work, "shapes_" + model.replace(".yaml", ".png"))
+    p, blocks, looks = plot_script(("modes", ex(model), "--modes", "10", "--json"), png)
+    check(p.returncode == 0 and os.path.isfile(png) and os.path.getsize(png) > 30000,
+          "modes %s --plot: a PNG of plausible size (exit %d, %d bytes)" % (model, p.returncode,
+                                                                          os.path.getsize(png) if os.path.isfile(png) else 0))
+    if p.returncode != 0:
+        continue
+    modes = json.loads(p.stdout)["modes"]
+    peaks = [max(abs(y) for _, y in d) for d in blocks.values()]
+    check(len(blocks) >= 10 and all(pk == 1 for pk in peaks),
+          "%s: every plotted curve peaks at magnitude 1 (%d curves, peaks %g..%g)" % (model, len(blocks), min(peaks), max(peaks)))
+    dom = [max(y for _, y in blocks[k]) for k, _, _, t in looks if "(" not in t]  # a mode's own component: +1
+    check(len(dom) == 10 and all(pk == 1 for pk in dom), "%s: each mode's dominant component peaks at +1" % model)
+    look = {}
+    for _, dt, lc, title in looks:
+        look.setdefault(title.split()[0], set()).add((dt, lc))
+    check(len(look) == 10 and all(len(v) == 1 for v in look.values()) and len({next(iter(v)) for v in look.values()}) == 10,
+          "%s: 10 modes, each one colour+dash in all panels, all distinct: %s" % (model, look))
+    legend_ok = all(re.match(r"%s %s Hz( \(|$)" % (m["label"], re.escape(("%#.3g" % m["freq_hz"]).rstrip("."))), t)
+                    for m in modes for _, _, _, t in looks if t.split()[0] == m["label"])
+    check(legend_ok, "%s: legends name label and frequency (%s)" % (model, [t for _, _, _, t in looks][:4]))
+    # torsion panel (p2): the largest slope jump between sample intervals, against the same curve taken linear between
+    # the nodes (what the elements' C0 phi draws): a kink at every node gave a ratio 1 (BO-105 3T: 0.197), now 0.03/0.197
+    ne = json.loads(p.stdout)["elements"]
+    step = (400 // ne if ne < 400 else 1) + 1  # the samples: every node and 400 / elements points inside each element
+    for k, d in blocks.items():
+        if not k.startswith("p2"):
+            continue
+        sl = lambda q: [(q[i + 1][1] - q[i][1]) / (q[i + 1][0] - q[i][0]) for i in range(len(q) - 1)]
+        jump = lambda s: max(abs(s[i + 1] - s[i]) for i in range(len(s) - 1)) / max(map(abs, s))
+        j_new, j_lin = jump(sl(d)), jump(sl(d[::step]))
+        check(j_new < 0.3 * j_lin, "%s torsion %s smooth: slope jump %.3g vs %.3g linear between nodes" % (model, k, j_new, j_lin))
+    os.remove(png)
+
+# --- modes --shapes of complex (gyroscopic) modes (issue 18): real columns keep their names, _im columns follow. The
+# Coriolis force of a lag velocity is axial and in quadrature: the 1L shape's axial motion is all imaginary (it was
+# lost when only real parts were written); the undamped, non-gyroscopic solve keeps the real-only columns
+import csv as _csv
+def read_shapes(f):
+    rows = list(_csv.reader(l for l in open(f) if not l.startswith("#")))
+    return rows[0], [dict(zip(rows[0], r)) for r in rows[1:]]
+cs, rs = os.path.join(A.work, "cshapes.csv"), os.path.join(A.work, "rshapes.csv")
+rc, out, err = run("modes", ex("bo105.yaml"), "--coriolis", "--modes", "4", "--shapes", cs, "--quiet")
+rc2, out2, err2 = run("modes", ex("bo105.yaml"), "--modes", "4", "--shapes", rs, "--quiet")
+check(rc == 0 and rc2 == 0, "modes --shapes, with and without --coriolis")
+if rc == 0 and rc2 == 0:
+    real_cols = "mode,label,freq_hz,r,u,v,w,phi,v_slope,w_slope".split(",")
+    hc, rows = read_shapes(cs)
+    hr, _ = read_shapes(rs)
+    check(hr == real_cols, "real modes: the real columns only (%s)" % hr)
+    check(hc == real_cols + [c + "_im" for c in real_cols[4:]], "complex modes: real columns, then _im columns (%s)" % hc)
+    tip = [r for r in rows if r["label"] == "1L"][-1]
+    u, ui, v = float(tip["u"]), float(tip["u_im"]), float(tip["v"])
+    check(abs(ui) > 1e-3 * abs(v) and abs(u) < 1e-6 * abs(ui),
+          "1L with Coriolis: tip axial motion in quadrature (u %.3g, u_im %.3g, v %.3g)" % (u, ui, v))
+    for f in (cs, rs):
+        os.remove(f)
+
+# --- --dump-matrices writes dofs.csv, the DOF map of the .mtx rows (issue 18): one row per matrix row, in order; and the
+# map is right: the rigid flap rotation about the hinge of the articulated blade built from it (w = r - e at the w rows,
+# w' = 1 at the w' rows) has x^T M x = the flap inertia about the hinge from `check` (integral m (r - e)^2 dr), plus the
+# sections' rotary inertia integral I_flap dr, 5e-5 of it here: tolerance 1e-4 (a wrong radius or name is off by far more)
+def read_mtx(f):
+    lines = [l for l in open(f) if not l.startswith("%")]
+    n, m, nnz = map(int, lines[0].split())
+    sym = "symmetric" in open(f).readline()
+    return n, m, sym, [(int(a), int(b), float(v)) for a, b, v in (l.split() for l in lines[1:])]
+rc, out, err = run("check", ex("articulated.yaml"), "--json")
+ib, e_hinge = (json.loads(out)["flap_inertia"], json.loads(out)["root_offset"]) if rc == 0 else (None, None)
+for element in ("timoshenko", "flt"):
+    dd = os.path.join(A.work, "dump_" + element)
+    rc, out, err = run("modes", ex("articulated.yaml"), "--element", element, "--modes", "2", "--dump-matrices", dd)
+    check(rc == 0 and "wrote " + os.path.join(dd, "dofs.csv") in err.splitlines(), "%s: dofs.csv written and announced" % element)
+    if rc != 0:
+        continue
+    dofs = list(_csv.DictReader(l for l in open(os.path.join(dd, "dofs.csv")) if not l.startswith("#")))
+    n, m, sym, ent = read_mtx(os.path.join(dd, "M.mtx"))
+    check(n == m == len(dofs) and [int(d["row"]) for d in dofs] == list(range(1, n + 1)),
+          "%s: dofs.csv has one row per matrix row, 1..%d (%d rows)" % (element, n, len(dofs)))
+    check(all(d["dof"] in ("u", "v", "w", "phi", "v'", "w'") for d in dofs) and
+          all((d["node"] == "") != (d["element"] == "") for d in dofs), "%s: DOF names and node/element columns" % element)
+    check(sorted(d["dof"] for d in dofs if d["node"] == "1") == ["phi", "v'", "w'"],
+          "%s: the hinge node keeps phi (pitch spring), v', w'" % element)
+    x = {int(d["row"]): (float(d["r"]) - e_hinge if d["dof"] == "w" else 1.0) for d in dofs if d["dof"] in ("w", "w'")}
+    q = sum(x.get(i, 0) * v * x.get(j, 0) * (2 if sym and i != j else 1) for i, j, v in ent)
+    check(ib is not None and rel(q, ib) < 1e-4, "%s: rigid flap x^T M x %.6g vs flap inertia %.6g" % (element, q, ib))
+    check(element != "flt" or sum(d["node"] == "" for d in dofs) == 3 * json.loads(
+          run("modes", ex("articulated.yaml"), "--element", "flt", "--json", "--modes", "1")[1])["elements"],
+          "flt: three internal DOFs per element")
+    shutil.rmtree(dd)
+
+# --- every command's --json carries its provenance (issue 18): "version" (= --version), "model_sha256" (SHA-256 of the
+# input file's bytes), "arguments" (the command line after the command name, every option as given), and for the
+# commands on a model the factors that shaped it (with --H-flap / --mass-factor given, they show)
+import hashlib
+version = run("--version")[1].split()[1]
+prov_dir = os.path.join(A.work, "prov")
+for name, args in [
+        ("modes", ("modes", ex("uniform_beam.yaml"), "--modes", "2", "--rpm", "30")),
+        ("check", ("check", ex("bo105.yaml"))),
+        ("fan", ("fan", ex("uniform_beam.yaml"), "--rpm", "0:60:3", "--modes", "2")),
+        ("hstudy", ("hstudy", ex("uniform_beam.yaml"), "--H", "1,2", "--modes", "2", "--H-flap", "2", "--mass-factor", "1.1")),
+        ("simulate", ("simulate", ex("ghm.yaml"), "--revs", "1")),
+        ("trim", ("trim", ex("ghm.yaml"), "--ct", "0.006")),
+        ("inflow", ("inflow", ex("ghm.yaml"), "--ct", "0.006")),
+        ("export", ("export", ex("ghm.yaml"), "--format", "json", "-o", "g.json", "--out", prov_dir)),
+        ("polar", ("polar", airfoil, "--alpha", "3", "--mach", "0.3")),
+        ("convert", ("convert", bmi, "-o", prov_dir))]:
+    rc, out, err = run(*(args + ("--json", "--quiet")))
+    j = json.loads(out) if rc == 0 else {}
+    sha = hashlib.sha256(open(args[1], "rb").read()).hexdigest()
+    check(rc == 0 and j.get("version") == version and j.get("model_sha256") == sha and
+          j.get("arguments") == list(args[1:]) + ["--json", "--quiet"],
+          "%s --json provenance: version %s, model_sha256 %s, arguments %s (exit %d: %s)"
+          % (name, j.get("version"), j.get("model_sha256"), j.get("arguments"), rc, err.strip()))
+    if name not in ("polar", "convert"):
+        want = {"flap": 2, "lag": 1, "torsion": 1, "axial": 1, "mass": 1.1, "damping": 1} if name == "hstudy" else \
+               {"flap": 1, "lag": 1, "torsion": 1, "axial": 1, "mass": 1, "damping": 1}
+        check(j.get("factors") == want and "stiffness_factor" in j, "%s --json factors %s" % (name, j.get("factors")))
+    if name == "check":  # bo105.yaml reads its section table from bo105_sections.csv: that file's hash too
+        csvf = ex("bo105_sections.csv")
+        check(j.get("sections_sha256") == hashlib.sha256(open(csvf, "rb").read()).hexdigest() and
+              os.path.samefile(j.get("sections_file"), csvf), "check --json: sections_file and sections_sha256 (%s)"
+              % j.get("sections_sha256"))
+shutil.rmtree(prov_dir, ignore_errors=True)
+
+# --- a .bmi's modepr (number of modes BModes prints) is the default number of modes (issue 18): Test01 says 20, the
+# NREL 5-MW blade 12; --modes still wins; a YAML model without a reduction block keeps the default 10
+for f, want in (("Test01_nonunif_blade.bmi", 20), ("nrel5mw_blade.bmi", 12)):
+    path = os.path.join(A.tests, "reference", "bmodes", f)
+    line = [l for l in open(path) if "modepr" in l][0]
+    rc, out, err = run("modes", path, "--json")
+    check(rc == 0 and int(line.split()[0]) == want and len(json.loads(out)["modes"]) == want,
+          "modes %s: modepr %s -> %s modes" % (f, line.split()[0], len(json.loads(out)["modes"]) if rc == 0 else err))
+rc, out, err = run("modes", bmi, "--modes", "3", "--json")
+check(rc == 0 and len(json.loads(out)["modes"]) == 3, "--modes 3 overrides modepr")
+rc, out, err = run("modes", ex("uniform_beam.yaml"), "--json")
+check(rc == 0 and len(json.loads(out)["modes"]) == 10, "YAML model: default 10 modes")
+rc, out, err = run("fan", bmi, "--rpm", "0:60:3", "--json")
+check(rc == 0 and len(json.loads(out)["branches"]) == 20, "fan on a .bmi: modepr branches")
 
 # --- bad-input catalogue: every case exits 1 with exactly its located messages and no numbers -------------------
 # tests/input/invalid/NN_what.yaml + NN_what.expect (one expected message per line, as the user sees them; an optional first

@@ -95,6 +95,36 @@ check(rc == 0 and os.path.exists(svg) and "<svg" in open(svg).read(2000), "fan S
 pdf = os.path.join(A.work, "fan.pdf")
 rc, out, err = run("fan", beam, "--omega", "0:12:7", "--modes", "4", "--plot", pdf, "--quiet")
 check(rc == 0 and os.path.exists(pdf) and open(pdf, "rb").read(5) == b"%PDF-", "fan PDF written")
+# NREL 5-MW fan (issue 18): the eight n/rev lines all end on the right edge within the lowest fifth of the plot; each is
+# named once, just outside the box (graph x 1.025), the labels at least a text line (0.035 of the height) apart and
+# inside the height, each with a leader from its line's end (read back from the gnuplot script, AEROBLADE_PLOT_SCRIPT)
+import re
+nrel = os.path.join(A.examples, "nrel5mw.yaml")
+fnp, gp = os.path.join(A.work, "fan_nrel.png"), os.path.join(A.work, "fan_nrel.gp")
+p = subprocess.run([A.cli, "fan", nrel, "--rpm", "0:15:16", "--plot", fnp, "--quiet"], capture_output=True, text=True,
+                   timeout=600, env=dict(os.environ, AEROBLADE_PLOT_SCRIPT=gp))
+txt = open(gp).read() if p.returncode == 0 else ""
+lab = re.findall(r"set label '(\d+)/rev' at graph ([-\d.e]+), graph ([-\d.e]+) left", txt)
+ys = sorted(float(y) for _, _, y in lab)
+check(p.returncode == 0 and png_ok(fnp), "NREL fan PNG written")
+check(sorted(int(n) for n, _, _ in lab) == list(range(1, 9)) and all(float(x) == 1.025 for _, x, _ in lab),
+      "NREL fan: 1..8/rev each labelled once at the right edge outside the box: %s" % lab)
+check(ys and ys[0] >= 0 and ys[-1] <= 1 and all(b - a >= 0.035 - 1e-5 for a, b in zip(ys, ys[1:])),
+      "NREL fan: right-edge labels a text line apart: %s" % ys)
+check(txt.count("to graph 1.02, graph") == 8, "NREL fan: a leader per label")
+# --per-rev changes the text table too: the rows are omega / Omega (the JSON's per_rev), "-" at rest
+rc, out, err = run("fan", nrel, "--rpm", "0:15:4", "--per-rev", "--quiet")
+rcj, outj, _ = run("fan", nrel, "--rpm", "0:15:4", "--json", "--quiet")
+if rc == 0 and rcj == 0:
+    rows = [l.split() for l in out.splitlines() if re.match(r"^[ *]\s*\d+\.\d\d\s", l)]
+    br = json.loads(outj)["branches"]
+    check("frequencies per rev" in out and len(rows) == 4 and rows[0][1:] == ["-"] * len(br),
+          "fan --per-rev table: per-rev header, '-' at rest (%s)" % (rows[:1],))
+    worst = max(abs(float(rows[i][-len(br) + b]) - br[b]["per_rev"][i]) for i in (1, 2, 3) for b in range(len(br)))
+    check(worst <= 5e-5, "fan --per-rev table = JSON per_rev to the 4 printed decimals (worst %.2g)" % worst)
+for f in (fnp, gp):
+    if os.path.exists(f):
+        os.remove(f)
 msp = os.path.join(A.work, "shapes.png")
 rc, out, err = run("modes", os.path.join(A.examples, "nrel5mw.yaml"), "--modes", "6", "--plot", msp)
 check(rc == 0 and png_ok(msp), "mode-shape PNG (three panels) written")
@@ -208,6 +238,34 @@ if os.path.exists(ghm):
         check(all(mean[i] > mean[i + 1] for i in range(len(mean) - 1)), "steady tip deflection decreases with H: %s" % mean)
         check(png_ok(os.path.join(A.work, "ghm_h_response.png")) and png_ok(os.path.join(A.work, "ghm_h_velocity.png")),
               "response and velocity plots written")
+    # issue 18: every factor that shaped the result is in the JSON; the table's max |velocity| is over the last
+    # revolution (as its header says), equal to the JSON's last_revolution summary and to the history's own last
+    # revolution; each file written is announced on stderr ("wrote PATH"), and not with --quiet
+    hp2 = os.path.join(A.work, "ghm_f.png")
+    args = ("hstudy", ghm, "--H", "0.5,2", "--H-flap", "2", "--mass-factor", "1.1", "--response", "--revs", "3")
+    rc, out, err = run(*(args + ("--json", "--plot", hp2)))
+    rct, outt, errt = run(*(args + ("--quiet",)))
+    check(rc == 0 and rct == 0, "hstudy --H-flap 2 --mass-factor 1.1 --response ran")
+    if rc == 0 and rct == 0:
+        j = json.loads(out)
+        check(j["factors"] == {"flap": 2, "lag": 1, "torsion": 1, "axial": 1, "mass": 1.1, "damping": 1} and
+              j["revs"] == 3 and j["dpsi"] == 2 and j["rotor_speed"] > 0 and j["reduced_modes"] > 0,
+              "hstudy JSON records the factors, revs, dpsi, modes: %s" % {k: j.get(k) for k in ("factors", "revs", "dpsi")})
+        want = ["wrote " + hp2] + ["wrote " + os.path.join(A.work, "ghm_f_%s.png" % w) for w in ("response", "velocity")]
+        check([l for l in err.splitlines() if l.startswith("wrote ")] == want, "hstudy announces its three files: %s" % err)
+        check("wrote" not in errt, "--quiet: no announcement")
+        rows = [l.split() for l in outt.splitlines()[-2:]]
+        for c, row in zip(j["cases"], rows):
+            lr, r = c["response"]["last_revolution"], c["response"]
+            last = r["tip_flap_velocity"][-per:]
+            check(float(row[0]) == c["H"] and rel(float(row[4]), lr["max_abs_tip_flap_velocity"]) < 1e-4 and
+                  lr["max_abs_tip_flap_velocity"] == max(abs(v) for v in last) and
+                  max(abs(v) for v in r["tip_flap_velocity"]) > 1.05 * lr["max_abs_tip_flap_velocity"],
+                  "H %g: max |velocity| over the last revolution %s (table) = %g (JSON), below the start-up peak %g"
+                  % (c["H"], row[4], lr["max_abs_tip_flap_velocity"], max(abs(v) for v in r["tip_flap_velocity"])))
+    for f in [hp2] + [os.path.join(A.work, "ghm_f_%s.png" % w) for w in ("response", "velocity")]:
+        if os.path.exists(f):
+            os.remove(f)
 
 print("%d passed, %d failed" % (passed, failed))
 sys.exit(0 if failed == 0 and passed > 0 else 1)
