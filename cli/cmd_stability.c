@@ -9,6 +9,7 @@
 
 #include "cli/cli.h"
 #include "cli/plot.h"
+#include "cli/struct_common.h"
 #include "coupling/ab_coupling.h"
 
 #define MAX_TRACKS 64
@@ -142,8 +143,10 @@ int ab_cli_stability(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
             yf[k * n_rpm + i] = res[i]->modes[j].freq_hz;
           }
       }
-      sr[k] = (ab_plot_series){names[k], n_rpm, x, yr + k * n_rpm, AB_PLOT_LINESPOINTS, 0};
-      sf[k] = (ab_plot_series){names[k], n_rpm, x, yf + k * n_rpm, AB_PLOT_LINESPOINTS, 0};
+      sr[k] = (ab_plot_series){names[k], n_rpm, x, yr + k * n_rpm, AB_PLOT_LINESPOINTS, 0, 0};
+      ab_cli_plot_series_look(k, &sr[k]);
+      sf[k] = sr[k];
+      sf[k].y = yf + k * n_rpm;
     }
     char extra[256];
     snprintf(extra, sizeof extra, "set arrow from graph 0, first 0 to graph 1, first 0 nohead lw 2 lc rgb 'red'");
@@ -192,7 +195,7 @@ int ab_cli_stability(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
       cJSON_AddNumberToObject(ls, "real", res[li]->modes[lj].real);
     }
     cJSON_AddItemToObject(j, "least_stable", ls);
-    ab_cli_json_print(j);
+    ab_cli_json_print_model(c, path, model, j);
   } else {
     for (int i = 0; i < n_rpm; i++) {
       printf("%s: %.4g rpm (%.4g rad/s), mu %.3g, collective %.4f deg, %s\n", path, rpm[i], rpm[i] * 2.0 * AB_PI / 60.0,
