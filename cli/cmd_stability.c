@@ -55,17 +55,18 @@ int ab_cli_stability(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
   ab_status st = AB_OK;
   ab_input_model *model = NULL;
   ab_coupling_stab_result **res = NULL;
-  double *rpm = NULL, *coll_used = NULL, ct = 0.0, coll = 0.0, mu = 0.0;
+  double *rpm = NULL, *coll_used = NULL, ct = 0.0, coll = 0.0, mu = 0.0, zg = 0.0;
   int n_rpm = 0, multi = 0, modes = 0;
   const char *method = NULL, *plot = NULL;
   const int rct = ab_cli_opt_double(ctx, a, "ct", &ct), rco = ab_cli_opt_double(ctx, a, "collective", &coll);
   const int rmu = ab_cli_opt_double(ctx, a, "mu", &mu), rn = ab_cli_opt_int(ctx, a, "modes", &modes);
+  const int rg = ab_cli_opt_double(ctx, a, "ground-height", &zg);
   const int rr = ab_cli_opt_values(ctx, a, "rpm", &rpm, &n_rpm, &multi);
   const int rme = ab_cli_opt_str(a, "method", &method), rp = ab_cli_opt_str(a, "plot", &plot);
   const char *path = ab_cli_positional(a, 0);
   ab_coupling_stab_opts so;
   ab_coupling_stab_opts_default(&so);
-  if (rct < 0 || rco < 0 || rmu < 0 || rn < 0 || rr < 0) {
+  if (rct < 0 || rco < 0 || rmu < 0 || rn < 0 || rr < 0 || rg < 0) {
     st = AB_E_USAGE;
     goto cleanup;
   }
@@ -76,6 +77,10 @@ int ab_cli_stability(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
   AB_CHECK(rct == 0 || (ct > 0.0 && ct <= 0.1), AB_E_USAGE,
            "stability: --ct %g: a thrust coefficient is typically 0.002-0.02", ct);
   AB_CHECK(rmu == 0 || mu >= 0.0, AB_E_USAGE, "stability: --mu must be >= 0, got %g", mu);
+  AB_CHECK(
+      rg == 0 || (isfinite(zg) && zg >= 0.0), AB_E_USAGE,
+      "stability: --ground-height must be >= 0 [hub height above the ground / R; 0 = out of ground effect], got %g",
+      zg);
   AB_CHECK(rn == 0 || modes >= 1, AB_E_USAGE, "stability: --modes must be >= 1, got %d", modes);
   for (int i = 0; i < n_rpm; i++)
     AB_CHECK(rpm[i] > 0.0, AB_E_USAGE, "stability: --rpm must be > 0 (the loop needs a turning rotor), got %g", rpm[i]);
@@ -95,6 +100,7 @@ int ab_cli_stability(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
   }
   AB_TRY(ab_input_model_read(ctx, path, &model));
   if (!rmu) mu = model->operating.mu;
+  if (rg) model->aero.ground_height = zg; /* Hayden's factor on the mass-flow parameter (aero/inflow.c) */
   const int trim = rct || (!rco && model->operating.has_trim);
   if (trim && !rct) ct = model->operating.trim_ct;
   if (!rco)

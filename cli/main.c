@@ -55,7 +55,8 @@ static const command commands[] = {
      "trim the aeroelastic rotor: hover collective, or wind-tunnel trim (zero 1/rev flapping) in forward flight", 1},
     {"stability", ab_cli_stability,
      "aeroblade stability MODEL [--ct X | --collective DEG] [--mu X] [--rpm X | --rpm FROM:TO:N] [--modes N]\n"
-     "                          [--method auto|eigen|floquet] [--plot FILE.png|.svg|.pdf] [--json]\n"
+     "                          [--ground-height X] [--method auto|eigen|floquet] [--plot FILE.png|.svg|.pdf]\n"
+     "                          [--json]\n"
      "  linearised about the periodic state (trimmed to --ct, or at --collective); hover: multiblade eigenvalues,\n"
      "  forward flight: Floquet exponents; real part [1/s] > 0 is unstable",
      "aeroelastic stability: modal damping and frequency of the linearised rotor (one speed or a sweep)", 0},

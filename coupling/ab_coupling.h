@@ -33,7 +33,7 @@ extern "C" {
 #endif
 
 #define AB_COUPLING_MAX_BLADES 16
-#define AB_COUPLING_MAX_INFLOW 64
+#define AB_COUPLING_MAX_INFLOW 128
 
 /* Time integrators.
  *   ETD     (default, also what AUTO means) exponential Adams-Bashforth of order 4: per blade the linear structural

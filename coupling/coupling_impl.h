@@ -28,6 +28,10 @@ struct ab_coupling_rotor {
   double *etd_phi;                           /* 4 m x n: phi_k(hA) Bt, k = 1..4 */
   double *etd_W;                             /* 4 m x n: ETD-AB4 weights of g_n .. g_{n-3} */
   double *etd_F1, *etd_F2, *etd_F3, *etd_P2; /* m x n: ETDRK4 weights; (h/2) phi1(hA/2) Bt */
+  /* the dynamic inflow's linear part Jx = d x' / d x (ni x ni, at the set-up point) and its exponential weights
+   * (ex_on: PH / PHe; Re V diag(w(h lambda)) V^-1 from its eigenvalues): ex_E, ex_E2, ex_P2, ex_F1..3, ex_W (4) */
+  int ex_on;
+  double *Jx, *ex_E, *ex_E2, *ex_P2, *ex_F1, *ex_F2, *ex_F3, *ex_W;
   double *etd_EW, *etd_V; /* m x 3m: [e^{hA} W_0 W_1 W_2 W_3]; 3m x nb: its operands (ETD-AB4 step) */
   double etd_beta[4];     /* AB4 weights (times h) of the inflow derivatives */
   double *etd_work;       /* ab_coupling_etd_work_size(n) */
@@ -59,7 +63,7 @@ struct ab_coupling_rotor {
   double ct_aero, cmx_aero, cmy_aero; /* aerodynamic CT, CMx, CMy (inflow conventions) of the last rhs */
   ab_aero_inflow *inflow;             /* NULL with opts.fixed_inflow */
   int inflow_uniform;                 /* uniform momentum: algebraic, updated after each step */
-  int inflow_frozen;              /* 1: the uniform inflow is held at its current value (linear stability models) */
+  int inflow_frozen;                  /* 1: the uniform inflow is held at its current value (linear stability models) */
   int nforce;
   double *forcing, *xdot; /* inflow forcing of the last rhs, inflow state derivative */
   ab_aero_inflow_flight ifl;
@@ -96,6 +100,8 @@ int ab_coupling_expm(int m, double *A, double *E, double *work, int *ipiv);
 /* Doubles of r->etd_work for n modes; build the ETD-AB4 / ETDRK4 weights of r (dt, A21, A22); non-zero on failure. */
 size_t ab_coupling_etd_work_size(int n);
 int ab_coupling_etd_build(ab_coupling_rotor *r);
+/* The inflow's exponential weights from Jx (r->ex_on set); non-zero on failure (a defective Jx). */
+int ab_coupling_etd_inflow_build(ab_coupling_rotor *r);
 
 /* Time step dt (s) instead of the model's dpsi / Omega: the azimuth step becomes Omega dt, the multistep history
  * restarts and the integrator's weights are rebuilt (no allocation; the aerodynamic part is kept). The revolution

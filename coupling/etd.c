@@ -16,8 +16,10 @@
  * The exponential: scaling and squaring with the [13/13] Pade approximant (Higham, SIAM J. Matrix Anal. Appl. 26
  * (2005), Algorithm 2.3), the products by BLAS, the Pade solve by LAPACK. */
 #include <cblas.h>
+#include <complex.h>
 #include <lapacke.h>
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "coupling/coupling_impl.h"
@@ -165,4 +167,112 @@ int ab_coupling_etd_build(ab_coupling_rotor *r) {
   if (phi_blocks(r, m, X, n, 1, r->etd_E2, p2)) return 1;
   for (size_t k = 0; k < mn; k++) r->etd_P2[k] *= 0.5 * h;
   return 0;
+}
+
+/* phi_0..phi_4 of the scalar z: the series sum_i z^i / (i + k)! for |z| < 2 (40 terms), else the recurrence
+ * phi_k = (phi_{k-1} - 1/(k-1)!) / z from phi_0 = e^z. */
+static void phi_scalar(double complex z, double complex phi[5]) {
+  if (cabs(z) < 2.0) {
+    for (int k = 0; k < 5; k++) {
+      double complex term = 1.0, sum = 0.0;
+      for (int j = 1; j <= k; j++) term /= j; /* 1 / k! */
+      for (int i = 0; i < 40; i++) {
+        sum += term;
+        term *= z / (i + k + 1);
+      }
+      phi[k] = sum;
+    }
+  } else {
+    double f = 1.0;
+    phi[0] = cexp(z);
+    for (int k = 1; k < 5; k++) {
+      phi[k] = (phi[k - 1] - 1.0 / f) / z;
+      f *= k;
+    }
+  }
+}
+
+int ab_coupling_etd_inflow_build(ab_coupling_rotor *r) {
+  const int ni = r->ni;
+  r->ex_on = r->inflow && !r->inflow_uniform && ni > 0;
+  if (!r->ex_on) return 0;
+  const size_t n2 = (size_t)ni * (size_t)ni;
+  const double h = r->dt;
+  /* set-up work (create, set_omega, set_H, set_aero, set_step): allocated here, never in a step */
+  double complex *V = NULL, *Vi = NULL, *w = NULL;
+  double *A = NULL, *wr = NULL, *wi = NULL, *vr = NULL;
+  lapack_int *ipiv = NULL;
+  int bad = 1;
+  V = malloc(n2 * sizeof *V);
+  Vi = malloc(n2 * sizeof *Vi);
+  w = malloc((size_t)ni * 11 * sizeof *w);
+  A = malloc(n2 * sizeof *A);
+  vr = malloc(n2 * sizeof *vr);
+  wr = malloc((size_t)ni * sizeof *wr);
+  wi = malloc((size_t)ni * sizeof *wi);
+  ipiv = malloc((size_t)ni * sizeof *ipiv);
+  if (!V || !Vi || !w || !A || !vr || !wr || !wi || !ipiv) goto done;
+  memcpy(A, r->Jx, n2 * sizeof *A);
+  if (LAPACKE_dgeev(LAPACK_COL_MAJOR, 'N', 'V', ni, A, ni, wr, wi, NULL, 1, vr, ni) != 0) goto done;
+  for (int j = 0; j < ni; j++)
+    for (int k = 0; k < ni; k++) {
+      const size_t a = k + (size_t)j * ni;
+      if (wi[j] > 0.0 && j + 1 < ni)
+        V[a] = vr[a] + I * vr[k + (size_t)(j + 1) * ni];
+      else if (wi[j] < 0.0 && j > 0)
+        V[a] = vr[k + (size_t)(j - 1) * ni] - I * vr[a];
+      else
+        V[a] = vr[a];
+    }
+  for (size_t k = 0; k < n2; k++) Vi[k] = 0.0;
+  for (int i = 0; i < ni; i++) Vi[i + (size_t)i * ni] = 1.0;
+  {
+    double complex *Vc = malloc(n2 * sizeof *Vc);
+    if (!Vc) goto done;
+    memcpy(Vc, V, n2 * sizeof *Vc);
+    const lapack_int info = LAPACKE_zgesv(LAPACK_COL_MAJOR, ni, ni, Vc, ni, ipiv, Vi, ni);
+    free(Vc);
+    if (info != 0) goto done;
+  }
+  /* the eleven weights per eigenvalue: E, E2, P2, F1, F2, F3, W0..W3 (and one spare) */
+  static const double fact[4] = {1.0, 1.0, 2.0, 6.0};
+  for (int k = 0; k < ni; k++) {
+    const double complex z = h * (wr[k] + I * wi[k]);
+    double complex p[5], q[5];
+    phi_scalar(z, p);
+    phi_scalar(0.5 * z, q);
+    double complex *wk = w + (size_t)k * 11;
+    wk[0] = p[0];
+    wk[1] = q[0];
+    wk[2] = 0.5 * h * q[1];
+    wk[3] = h * (p[1] - 3.0 * p[2] + 4.0 * p[3]);
+    wk[4] = h * (p[2] - 2.0 * p[3]);
+    wk[5] = h * (-p[2] + 4.0 * p[3]);
+    for (int j = 0; j < 4; j++) {
+      double complex s = 0.0;
+      for (int m = 0; m < 4; m++) s += lagrange[j][m] * fact[m] * p[m + 1];
+      wk[6 + j] = h * s;
+    }
+  }
+  double *dst[10] = {r->ex_E,  r->ex_E2, r->ex_P2,     r->ex_F1,         r->ex_F2,
+                     r->ex_F3, r->ex_W,  r->ex_W + n2, r->ex_W + 2 * n2, r->ex_W + 3 * n2};
+  for (int t = 0; t < 10; t++)
+    for (int j = 0; j < ni; j++)
+      for (int i = 0; i < ni; i++) {
+        double complex s = 0.0;
+        for (int k = 0; k < ni; k++) s += V[i + (size_t)k * ni] * w[(size_t)k * 11 + t] * Vi[k + (size_t)j * ni];
+        dst[t][i + (size_t)j * ni] = creal(s);
+        if (!isfinite(dst[t][i + (size_t)j * ni])) goto done;
+      }
+  bad = 0;
+done:
+  free(V);
+  free(Vi);
+  free(w);
+  free(A);
+  free(vr);
+  free(wr);
+  free(wi);
+  free(ipiv);
+  return bad;
 }

@@ -61,6 +61,14 @@ void ab_coupling_rotor_destroy(ab_coupling_rotor **rotor) {
   ab_free(r->etd_F3);
   ab_free(r->etd_P2);
   ab_free(r->etd_EW);
+  ab_free(r->Jx);
+  ab_free(r->ex_E);
+  ab_free(r->ex_E2);
+  ab_free(r->ex_P2);
+  ab_free(r->ex_F1);
+  ab_free(r->ex_F2);
+  ab_free(r->ex_F3);
+  ab_free(r->ex_W);
   ab_free(r->etd_V);
   ab_free(r->etd_work);
   ab_free(r->etd_ipiv);
@@ -377,6 +385,28 @@ cleanup:
   return st;
 }
 
+/* The inflow states of y at the steady inflow of the rigid (q = 0) rotor's loads at azimuth psi: fixed point loads at
+ * the inflow -> steady inflow of those loads (uses k1, yt). */
+static ab_status momentum_inflow(ab_ctx *ctx, ab_coupling_rotor *r, double psi, double *y) {
+  ab_status st = AB_OK;
+  double *x = y + 2 * r->n * r->nb;
+  for (int it = 0; it < 200; it++) {
+    AB_TRY(ab_coupling_rhs(ctx, r, psi, y, r->k1));
+    const int pos = r->ct_aero > 0.0;
+    AB_TRY(ab_coupling_inflow_steady(ctx, r, pos ? r->ct_aero : 0.0, pos ? r->cmx_aero : 0.0, pos ? r->cmy_aero : 0.0,
+                                     r->yt));
+    double dmax = 0.0;
+    for (int i = 0; i < r->ni; i++) {
+      const double d = r->yt[i] - x[i];
+      dmax = fmax(dmax, fabs(d));
+      x[i] += 0.5 * d;
+    }
+    if (dmax < 1e-13) break;
+  }
+cleanup:
+  return st;
+}
+
 /* The aerodynamic stiffness and damping of one blade, Jaq = d g / d q and Jaqd = d g / d q' (g = M~^-1 F), by central
  * differences about the undeflected blade with zero inflow states at the current controls and flight condition (tip
  * deflection steps of 1e-6 R, rates Omega times that), averaged over the azimuths 0, 90, 180, 270 deg (so that the
@@ -385,17 +415,22 @@ cleanup:
  * aerodynamic damping is what an extrapolated forcing could not follow). */
 static ab_status aero_jacobian(ab_ctx *ctx, ab_coupling_rotor *r) {
   ab_status st = AB_OK;
-  const int n = r->n, ny = r->ny, naz = 4;
+  const int n = r->n, ny = r->ny, naz = 4, nq = 2 * n * r->nb, ni = r->ni;
+  const int dyn = r->inflow && !r->inflow_uniform && ni > 0;
   for (int k = 0; k < n * n; k++) r->Jaq[k] = r->Jaqd[k] = 0.0;
+  for (int k = 0; k < ni * ni; k++) r->Jx[k] = 0.0;
   if (!r->aero_on) return AB_OK;
-  double *y = r->sh_yp, *gp = r->sh_fp;
+  double *y0 = r->ya, *y = r->sh_yp, *gp = r->sh_fp, *xp = r->sh_best;
+  /* the linearisation point: undeflected blades, the dynamic inflow at the steady inflow of their loads */
+  for (int k = 0; k < ny; k++) y0[k] = 0.0;
+  if (dyn) AB_TRY(momentum_inflow(ctx, r, 0.0, y0));
   for (int a = 0; a < naz; a++) {
     const double psi = 2.0 * AB_PI * a / naz;
     for (int j = 0; j < 2 * n; j++) {
       const int i = j % n;
       const double tip = fmax(fmax(fabs(r->red->tip_w[i]), fabs(r->red->tip_v[i])), r->R * fabs(r->red->tip_phi[i]));
       const double d = 1e-6 * r->R / (tip > 0.0 ? tip : 1.0) * (j >= n ? r->Omega : 1.0);
-      for (int k = 0; k < ny; k++) y[k] = 0.0;
+      memcpy(y, y0, (size_t)ny * sizeof *y);
       y[j] += d;
       AB_TRY(ab_coupling_rhs(ctx, r, psi, y, r->k2));
       memcpy(gp, r->gq, (size_t)n * sizeof *gp);
@@ -403,6 +438,21 @@ static ab_status aero_jacobian(ab_ctx *ctx, ab_coupling_rotor *r) {
       AB_TRY(ab_coupling_rhs(ctx, r, psi, y, r->k2));
       double *J = j >= n ? r->Jaqd : r->Jaq;
       for (int k = 0; k < n; k++) J[k + (size_t)i * n] += (gp[k] - r->gq[k]) / (2.0 * d) / naz;
+    }
+    /* the inflow states' own linear part d x' / d x (through the loads they induce): steps of 1e-6 of the largest */
+    if (dyn) {
+      double sx = 1e-4;
+      for (int i = 0; i < ni; i++) sx = fmax(sx, fabs(y0[nq + i]));
+      const double d = 1e-6 * sx;
+      for (int j = 0; j < ni; j++) {
+        memcpy(y, y0, (size_t)ny * sizeof *y);
+        y[nq + j] += d;
+        AB_TRY(ab_coupling_rhs(ctx, r, psi, y, r->k2));
+        memcpy(xp, r->k2 + nq, (size_t)ni * sizeof *xp);
+        y[nq + j] -= 2.0 * d;
+        AB_TRY(ab_coupling_rhs(ctx, r, psi, y, r->k2));
+        for (int k = 0; k < ni; k++) r->Jx[k + (size_t)j * ni] += (xp[k] - r->k2[nq + k]) / (2.0 * d) / naz;
+      }
     }
   }
 cleanup:
@@ -419,6 +469,9 @@ static ab_status step_setup(ab_ctx *ctx, ab_coupling_rotor *r, int new_point) {
     if (new_point) AB_TRY(aero_jacobian(ctx, r));
     AB_CHECK(ab_coupling_etd_build(r) == 0, AB_E_NUMERIC,
              "the matrix exponential of the modal system failed (non-finite modal matrices at Omega = %g rad/s?)",
+             r->Omega);
+    AB_CHECK(ab_coupling_etd_inflow_build(r) == 0, AB_E_NUMERIC,
+             "the inflow model's linear part at Omega = %g rad/s has no eigenvector basis (exponential weights)",
              r->Omega);
     r->etd_ok = 1;
   } else {
@@ -579,6 +632,17 @@ ab_status ab_coupling_rotor_create(ab_ctx *ctx, const ab_input_model *model, con
     AB_ALLOC(r->etd_F3, mn);
     AB_ALLOC(r->etd_P2, mn);
     AB_ALLOC(r->etd_EW, 3 * m * m);
+    {
+      const size_t ni2 = (size_t)(r->ni > 0 ? r->ni : 1) * (size_t)(r->ni > 0 ? r->ni : 1);
+      AB_ALLOC(r->Jx, ni2);
+      AB_ALLOC(r->ex_E, ni2);
+      AB_ALLOC(r->ex_E2, ni2);
+      AB_ALLOC(r->ex_P2, ni2);
+      AB_ALLOC(r->ex_F1, ni2);
+      AB_ALLOC(r->ex_F2, ni2);
+      AB_ALLOC(r->ex_F3, ni2);
+      AB_ALLOC(r->ex_W, 4 * ni2);
+    }
     AB_ALLOC(r->etd_V, 3 * m * (size_t)r->nb);
     AB_ALLOC(r->etd_work, ab_coupling_etd_work_size(r->n));
     AB_ALLOC(r->etd_ipiv, 6 * (size_t)r->n);
@@ -894,23 +958,7 @@ ab_status ab_coupling_rotor_init(ab_ctx *ctx, ab_coupling_rotor *r, double psi0,
   ab_coupling_rotor_history_reset(r);
   r->psi = psi0;
   r->time = 0.0;
-  if (r->inflow && inflow_from_momentum) {
-    /* fixed point on the rigid (q = 0) rotor: loads at the inflow -> steady inflow of those loads */
-    double *x = r->y + 2 * r->n * r->nb;
-    for (int it = 0; it < 200; it++) {
-      AB_TRY(ab_coupling_rhs(ctx, r, psi0, r->y, r->k1));
-      AB_TRY(ab_coupling_inflow_steady(ctx, r, r->ct_aero > 0.0 ? r->ct_aero : 0.0,
-                                       r->ct_aero > 0.0 ? r->cmx_aero : 0.0, r->ct_aero > 0.0 ? r->cmy_aero : 0.0,
-                                       r->yt));
-      double dmax = 0.0;
-      for (int i = 0; i < r->ni; i++) {
-        const double d = r->yt[i] - x[i];
-        dmax = fmax(dmax, fabs(d));
-        x[i] += 0.5 * d;
-      }
-      if (dmax < 1e-13) break;
-    }
-  }
+  if (r->inflow && inflow_from_momentum) AB_TRY(momentum_inflow(ctx, r, psi0, r->y));
 cleanup:
   return st;
 }
@@ -1017,13 +1065,37 @@ static void gather_N(const ab_coupling_rotor *r, const double *y, const double *
       for (int i = 0; i < n; i++) Nb[i] -= Jq[i] * q[j] + Jd[i] * qd[j];
     }
   }
-  for (int i = 0; i < r->ni; i++) N[nq + i] = dydt[2 * nq + i];
+  const int ni = r->ni;
+  const double *x = y + 2 * nq;
+  for (int i = 0; i < ni; i++) N[nq + i] = dydt[2 * nq + i];
+  if (r->ex_on)
+    for (int j = 0; j < ni; j++) {
+      const double *Jj = r->Jx + (size_t)j * ni;
+      for (int i = 0; i < ni; i++) N[nq + i] -= Jj[i] * x[j];
+    }
+}
+
+/* x_out (ni) = E x + sum_k c_k W_k N_k (inflow parts of N); the inflow's exponential step. */
+static void ex_combine(const ab_coupling_rotor *r, const double *E, const double *x, int nt, const double *const *W,
+                       const double *c, const double *const *Nk, double *out) {
+  const int ni = r->ni, nq = r->n * r->nb;
+  for (int i = 0; i < ni; i++) out[i] = 0.0;
+  for (int j = 0; j < ni; j++) {
+    const double *Ej = E + (size_t)j * ni;
+    for (int i = 0; i < ni; i++) out[i] += Ej[i] * x[j];
+  }
+  for (int k = 0; k < nt; k++)
+    for (int j = 0; j < ni; j++) {
+      const double g = c[k] * Nk[k][nq + j], *Wj = W[k] + (size_t)j * ni;
+      for (int i = 0; i < ni; i++) out[i] += Wj[i] * g;
+    }
 }
 
 /* out = per blade E z_b + sum_k c_k W_k g_b^(k) (E: m x m, W_k: m x n), inflow x + sum_k bi_k x'^(k), from the
  * forcings Nk[k] (gather_N layout); out must not alias z. */
 static void etd_combine(const ab_coupling_rotor *r, const double *E, const double *z, int nt, const double *const *W,
-                        const double *c, const double *const *Nk, const double *bi, double *out) {
+                        const double *c, const double *const *Nk, const double *bi, const double *Ex,
+                        const double *const *Wx, double *out) {
   const int n = r->n, m = 2 * n;
   for (int b = 0; b < r->nb; b++) {
     const double *zb = z + (size_t)b * (size_t)m;
@@ -1042,6 +1114,10 @@ static void etd_combine(const ab_coupling_rotor *r, const double *E, const doubl
     }
   }
   const int nq = n * r->nb;
+  if (r->ex_on) {
+    ex_combine(r, Ex, z + 2 * nq, nt, Wx, c, Nk, out + 2 * nq);
+    return;
+  }
   for (int i = 0; i < r->ni; i++) {
     double x = z[2 * nq + i];
     for (int k = 0; k < nt; k++) x += bi[k] * Nk[k][nq + i];
@@ -1077,10 +1153,17 @@ static ab_status step_etd(ab_ctx *ctx, ab_coupling_rotor *r) {
       for (int j = 0; j < 4; j++) memcpy(v + m + j * n, r->fh[j] + (size_t)b * n, (size_t)n * sizeof *v);
     }
     small_nn(m, r->nb, 6 * n, r->etd_EW, r->etd_V, 6 * n, yt);
-    for (int i = 0; i < r->ni; i++) {
-      double x = y[2 * nq + i];
-      for (int k = 0; k < 4; k++) x += r->etd_beta[k] * r->fh[k][nq + i];
-      yt[2 * nq + i] = x;
+    if (r->ex_on) {
+      const size_t ni2 = (size_t)r->ni * (size_t)r->ni;
+      const double *Wx[4] = {r->ex_W, r->ex_W + ni2, r->ex_W + 2 * ni2, r->ex_W + 3 * ni2};
+      const double one[4] = {1.0, 1.0, 1.0, 1.0}, *Nk[4] = {r->fh[0], r->fh[1], r->fh[2], r->fh[3]};
+      ex_combine(r, r->ex_E, y + 2 * nq, 4, Wx, one, Nk, yt + 2 * nq);
+    } else {
+      for (int i = 0; i < r->ni; i++) {
+        double x = y[2 * nq + i];
+        for (int k = 0; k < 4; k++) x += r->etd_beta[k] * r->fh[k][nq + i];
+        yt[2 * nq + i] = x;
+      }
     }
     AB_TRY(check_state(ctx, r, yt));
     if (r->inflow_uniform) {
@@ -1103,28 +1186,29 @@ static ab_status step_etd(ab_ctx *ctx, ab_coupling_rotor *r) {
     AB_TRY(eval_current(ctx, r));
     gather_N(r, y, r->k1, N[0]);
     {
-      const double *W[1] = {r->etd_P2}, *Nk[1] = {N[0]};
-      etd_combine(r, r->etd_E2, y, 1, W, &one, Nk, &hh, r->ya);
+      const double *W[1] = {r->etd_P2}, *Nk[1] = {N[0]}, *Wx[1] = {r->ex_P2};
+      etd_combine(r, r->etd_E2, y, 1, W, &one, Nk, &hh, r->ex_E2, Wx, r->ya);
     }
     AB_TRY(ab_coupling_rhs(ctx, r, psi + 0.5 * dp, r->ya, r->k2));
     gather_N(r, r->ya, r->k2, N[1]);
     {
-      const double *W[1] = {r->etd_P2}, *Nk[1] = {N[1]};
-      etd_combine(r, r->etd_E2, y, 1, W, &one, Nk, &hh, yt);
+      const double *W[1] = {r->etd_P2}, *Nk[1] = {N[1]}, *Wx[1] = {r->ex_P2};
+      etd_combine(r, r->etd_E2, y, 1, W, &one, Nk, &hh, r->ex_E2, Wx, yt);
     }
     AB_TRY(ab_coupling_rhs(ctx, r, psi + 0.5 * dp, yt, r->k3));
     gather_N(r, yt, r->k3, N[2]);
     {
-      const double *W[2] = {r->etd_P2, r->etd_P2}, *Nk[2] = {N[2], N[0]};
+      const double *W[2] = {r->etd_P2, r->etd_P2}, *Nk[2] = {N[2], N[0]}, *Wx[2] = {r->ex_P2, r->ex_P2};
       const double c[2] = {2.0, -1.0}, bi[2] = {2.0 * hh, -hh};
-      etd_combine(r, r->etd_E2, r->ya, 2, W, c, Nk, bi, yt);
+      etd_combine(r, r->etd_E2, r->ya, 2, W, c, Nk, bi, r->ex_E2, Wx, yt);
     }
     AB_TRY(ab_coupling_rhs(ctx, r, psi + dp, yt, r->k4));
     gather_N(r, yt, r->k4, N[3]);
     {
       const double *W[4] = {r->etd_F1, r->etd_F2, r->etd_F2, r->etd_F3}, *Nk[4] = {N[0], N[1], N[2], N[3]};
+      const double *Wx[4] = {r->ex_F1, r->ex_F2, r->ex_F2, r->ex_F3};
       const double c[4] = {1.0, 2.0, 2.0, 1.0}, bi[4] = {h / 6.0, h / 3.0, h / 3.0, h / 6.0};
-      etd_combine(r, r->etd_E, y, 4, W, c, Nk, bi, yt);
+      etd_combine(r, r->etd_E, y, 4, W, c, Nk, bi, r->ex_E, Wx, yt);
     }
     AB_TRY(check_state(ctx, r, yt));
     if (ab) {

@@ -296,6 +296,50 @@ static void test_model_a_periodic(ab_ctx *ctx) {
   ab_input_model_destroy(&mod);
 }
 
+/* Peters-He with 8 harmonics and 8 polynomials (96 inflow states, the fastest decaying in a fraction of a step at
+ * dpsi 2 deg): the inflow's linear part is propagated exponentially too, so ETD at 2 deg gives ETDRK4's and the
+ * 0.5-deg answer (without it the AB4 inflow weights were unstable: CQ -1.3e-4 against 2.56e-4). 5 revolutions from
+ * rest, mean CT and CQ of the last: 1e-3 */
+static void test_peters_he_88(ab_ctx *ctx, ab_input_model *model) {
+  const ab_input_inflow_model k0 = model->aero.inflow;
+  const int h0 = model->aero.harmonics, p0 = model->aero.polynomials;
+  model->aero.inflow = AB_INPUT_INFLOW_PETERS_HE;
+  model->aero.harmonics = 8;
+  model->aero.polynomials = 8;
+  ab_coupling_blade *bl = NULL;
+  double ct[3] = {0, 0, 0}, cq[3] = {0, 0, 0};
+  ab_status st = ab_coupling_blade_build(ctx, model, NULL, 0, 0.0, 0.0, &bl);
+  const ab_coupling_integrator ig[3] = {AB_COUPLING_ETD, AB_COUPLING_ETDRK4, AB_COUPLING_ETD};
+  const double dp[3] = {2.0, 2.0, 0.5};
+  for (int k = 0; k < 3 && st == AB_OK; k++) {
+    ab_coupling_rotor *rot = NULL;
+    ab_coupling_opts o;
+    ab_coupling_sim_summary sum;
+    ab_coupling_opts_default(&o);
+    o.integrator = ig[k];
+    o.dpsi = dp[k] * AB_DEG;
+    st = ab_coupling_rotor_create(ctx, model, bl->red, &o, &rot);
+    if (st == AB_OK) st = ab_coupling_rotor_init(ctx, rot, 0.0, 1);
+    if (st == AB_OK) st = ab_coupling_simulate(ctx, rot, 5, NULL, &sum);
+    if (st == AB_OK) ct[k] = sum.last.ct, cq[k] = sum.last.cq;
+    ab_coupling_rotor_destroy(&rot);
+  }
+  AB_TEST_CHECK(st == AB_OK, "Peters-He 8 x 8 runs (%s)", ab_status_name(st));
+  if (st != AB_OK) print_errors(ctx);
+  printf(
+      "Peters-He 8 x 8, 96 states: CT %.7f / %.7f / %.7f, CQ %.6e / %.6e / %.6e (ETD 2 deg, ETDRK4 2 deg, ETD 0.5 "
+      "deg)\n",
+      ct[0], ct[1], ct[2], cq[0], cq[1], cq[2]);
+  for (int k = 1; k < 3; k++)
+    AB_TEST_CHECK(fabs(ct[0] - ct[k]) <= 1e-3 * ct[k] && fabs(cq[0] - cq[k]) <= 1e-3 * cq[k],
+                  "Peters-He 8 x 8: ETD at 2 deg = %s (CT %.3g, CQ %.3g relative)",
+                  k == 1 ? "ETDRK4" : "ETD at 0.5 deg", fabs(ct[0] - ct[k]) / ct[k], fabs(cq[0] - cq[k]) / cq[k]);
+  ab_coupling_blade_destroy(&bl);
+  model->aero.inflow = k0;
+  model->aero.harmonics = h0;
+  model->aero.polynomials = p0;
+}
+
 int main(void) {
   ab_ctx *ctx = NULL;
   ab_input_model *model = NULL;
@@ -308,6 +352,7 @@ int main(void) {
     test_shooting_ghm(ctx, model, bl->red);
     test_etd_vs_rk4(ctx, model, bl->red);
     test_ghm_trim(ctx, model, bl->red);
+    test_peters_he_88(ctx, model);
   }
   test_model_a_trim(ctx);
   test_model_a_sim(ctx);
