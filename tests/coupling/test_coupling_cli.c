@@ -218,6 +218,31 @@ int main(void) {
   printf("GHM hover regressing lag: eigen %.6f 1/s %.6f Hz, Floquet %.6f 1/s %.6f Hz\n", rl[0], wl[0], rl[1], wl[1]);
   AB_TEST_CHECK(fabs(rl[0] - rl[1]) <= 1e-4 * 41.36 && fabs(wl[0] - wl[1]) * 2.0 * 3.14159265358979 <= 1e-4 * 41.36,
                 "GHM regressing lag: eigen = Floquet");
+  /* ground effect (Hayden's factor on the mass-flow parameter, seed 000 eq 8): the regressing-lag damping of the
+   * GHM (Peters-HaQuang) changes at 0.5 R, and the change fades with height: monotone, below 2 % of the
+   * out-of-ground-effect value at 1.5 R and 0.5 % at 3 R (measured with Peters-He 4 x 4: -8.2 %, -1.3 %, -0.2 %) */
+  const double zg[4] = {0.0, 0.5, 1.5, 3.0};
+  double rg[4] = {NAN, NAN, NAN, NAN};
+  for (int k = 0; k < 4; k++) {
+    snprintf(cmd, sizeof cmd, "%s stability %s/ghm.yaml --ct 0.0065 --ground-height %g --json", AB_CLI,
+             AB_EXAMPLES_DIR, zg[k]);
+    rc = run(cmd, out, sizeof out, err, sizeof err);
+    j = cJSON_Parse(out);
+    const cJSON *pts = j ? cJSON_GetObjectItemCaseSensitive(j, "points") : NULL;
+    const cJSON *ms = cJSON_IsArray(pts) ? cJSON_GetObjectItemCaseSensitive(cJSON_GetArrayItem(pts, 0), "modes") : NULL;
+    const cJSON *m;
+    cJSON_ArrayForEach(m, ms) {
+      const cJSON *lab = cJSON_GetObjectItemCaseSensitive(m, "label");
+      if (cJSON_IsString(lab) && strcmp(lab->valuestring, "regressing lag") == 0) rg[k] = num(m, "real");
+    }
+    cJSON_Delete(j);
+  }
+  printf("GHM regressing lag real part vs ground height (R): OGE %.5f, 0.5 %.5f, 1.5 %.5f, 3.0 %.5f 1/s\n", rg[0],
+         rg[1], rg[2], rg[3]);
+  AB_TEST_CHECK(fabs(rg[1] / rg[0] - 1.0) > 0.02 && fabs(rg[2] / rg[0] - 1.0) < 0.02 &&
+                    fabs(rg[3] / rg[0] - 1.0) < 0.005 && fabs(rg[3] - rg[0]) < fabs(rg[2] - rg[0]) &&
+                    fabs(rg[2] - rg[0]) < fabs(rg[1] - rg[0]),
+                "ground effect on the regressing lag: noticeable at 0.5 R, fading by 1.5 R, monotone");
   snprintf(cmd, sizeof cmd, "%s stability %s/ghm.yaml --mu 0.2 --method eigen", AB_CLI, AB_EXAMPLES_DIR);
   rc = run(cmd, out, sizeof out, err, sizeof err);
   AB_TEST_CHECK(rc == 1 && strstr(err, "the eigen method needs an axisymmetric rotor"),
