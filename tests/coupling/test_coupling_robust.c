@@ -187,6 +187,75 @@ static void test_model_a_trim(ab_ctx *ctx) {
   }
 }
 
+/* Model A wind-tunnel trim at mu = 0.2 (CT 0.005, zero 1/rev flapping) with 2 (undamped, 2 % damped), 4 and 6 modes:
+ * the rigid-blade closed forms with uniform momentum inflow lambda = CT / (2 sqrt(mu^2 + lambda^2)) (Johnson,
+ * Helicopter Theory, 1980, sec. 5.4; nu = 1, no twist, no shaft tilt): theta_1s = -((8/3) mu theta_0 - 2 mu lambda) /
+ * (1 + 3/2 mu^2); beta_0 = gamma (theta_0 (1 + mu^2) / 8 + mu theta_1s / 6 - lambda / 6), theta_1c = (4/3) mu beta_0 /
+ * (1 + mu^2 / 2); CT / (sigma a) = (theta_0 (1/3 + mu^2/2) + mu theta_1s / 2 - lambda / 2) / 2 solved for theta_0.
+ * Measured: theta_0 +1.0 %, theta_1s +1.4 % (+0.3 % at the trim's own theta_0), theta_1c +2.8 % (the 40-station
+ * quadrature, the physical reverse-flow lift and the exact inflow angles against the small-angle forms; hover:
+ * -0.2 %): tolerances 1.5 %, 2 % (1 %), 4 % (3 %). */
+static void test_model_a_forward(ab_ctx *ctx) {
+  static const char *files[4] = {DATA_DIR "/model_a.yaml", DATA_DIR "/model_a_damped.yaml", DATA_DIR "/model_a.yaml",
+                                 DATA_DIR "/model_a.yaml"};
+  static const int nm[4] = {2, 2, 4, 6};
+  const double ct = 0.005, mu = 0.2, R = 5.0, c = 0.3, a = 5.73, rho = 1.225, m = 8.0;
+  const double sigma = 4.0 * c / (AB_PI * R), gamma = rho * a * c * pow(R, 4) / (m * pow(R, 3) / 3.0);
+  double lam = 0.01;
+  for (int it = 0; it < 50; it++) lam = ct / (2.0 * sqrt(mu * mu + lam * lam));
+  /* theta_0 and theta_1s from the thrust and the sine balance together (linear in theta_0) */
+  const double k1s = 1.0 + 1.5 * mu * mu;
+  const double th0 = (2.0 * ct / (sigma * a) + lam / 2.0 - mu * (2.0 * mu * lam) / (2.0 * k1s)) /
+                     (1.0 / 3.0 + mu * mu / 2.0 - mu * (8.0 / 3.0 * mu) / (2.0 * k1s));
+  const double th1s = -(8.0 / 3.0 * mu * th0 - 2.0 * mu * lam) / k1s;
+  const double b0 = gamma * (th0 * (1.0 + mu * mu) / 8.0 + mu * th1s / 6.0 - lam / 6.0);
+  const double th1c = 4.0 / 3.0 * mu * b0 / (1.0 + mu * mu / 2.0);
+  for (int k = 0; k < 4; k++) {
+    ab_input_model *mod = NULL;
+    ab_coupling_blade *bl = NULL;
+    ab_coupling_rotor *rot = NULL;
+    ab_coupling_trim_opts to;
+    ab_coupling_trim_result tr;
+    ab_status st = model_a(ctx, files[k], nm[k], &mod, &bl);
+    if (st == AB_OK) st = ab_coupling_rotor_create(ctx, mod, bl->red, NULL, &rot);
+    if (st == AB_OK) {
+      ab_coupling_rotor_set_flight(rot, mu, 0.0);
+      st = ab_coupling_rotor_init(ctx, rot, 0.0, 1);
+    }
+    ab_coupling_trim_opts_default(&to);
+    to.ct = ct;
+    if (st == AB_OK) st = ab_coupling_trim(ctx, rot, &to, &tr);
+    AB_TEST_CHECK(st == AB_OK, "model A, %d modes%s: wind-tunnel trim at mu 0.2 (%s)", nm[k], k == 1 ? ", damped" : "",
+                  ab_status_name(st));
+    if (st == AB_OK) {
+      const ab_coupling_controls *x = &tr.controls;
+      printf(
+          "model A, %d modes%s, mu 0.2: theta_0 %.4f (%.4f), theta_1c %.4f (%.4f), theta_1s %.4f (%.4f) deg "
+          "(closed forms in brackets), %d iterations\n",
+          nm[k], k == 1 ? " (2 % damping)" : "", x->collective / AB_DEG, th0 / AB_DEG, x->cyclic_c / AB_DEG,
+          th1c / AB_DEG, x->cyclic_s / AB_DEG, th1s / AB_DEG, tr.iterations);
+      /* each relation also at the trim's own controls: the sine balance and the coning-cosine balance */
+      const double s_own = -(8.0 / 3.0 * mu * x->collective - 2.0 * mu * lam) / k1s;
+      const double b_own = gamma * (x->collective * (1.0 + mu * mu) / 8.0 + mu * x->cyclic_s / 6.0 - lam / 6.0);
+      const double c_own = 4.0 / 3.0 * mu * b_own / (1.0 + mu * mu / 2.0);
+      printf("  at the trim's own controls: theta_1s %.4f, theta_1c %.4f deg\n", s_own / AB_DEG, c_own / AB_DEG);
+      AB_TEST_CHECK(fabs(x->collective / th0 - 1.0) <= 0.015, "model A %d modes mu 0.2: theta_0 %.5f vs %.5f", nm[k],
+                    x->collective, th0);
+      AB_TEST_CHECK(fabs(x->cyclic_s / th1s - 1.0) <= 0.02 && fabs(x->cyclic_s / s_own - 1.0) <= 0.01,
+                    "model A %d modes mu 0.2: theta_1s %.5f vs %.5f (closed form), %.5f (at its theta_0)", nm[k],
+                    x->cyclic_s, th1s, s_own);
+      AB_TEST_CHECK(fabs(x->cyclic_c / th1c - 1.0) <= 0.04 && fabs(x->cyclic_c / c_own - 1.0) <= 0.03,
+                    "model A %d modes mu 0.2: theta_1c %.5f vs %.5f (closed form), %.5f (at its controls)", nm[k],
+                    x->cyclic_c, th1c, c_own);
+    } else {
+      print_errors(ctx);
+    }
+    ab_coupling_rotor_destroy(&rot);
+    ab_coupling_blade_destroy(&bl);
+    ab_input_model_destroy(&mod);
+  }
+}
+
 /* Model A, 6 modes, collective 8 deg from rest, 20 revolutions at dpsi 2 and 0.5 deg: no divergence, the same mean
  * CT over the last revolution (1e-3, issue acceptance). RK4 at 2 deg is refused before running, naming the mode
  * and its largest stable step (RK4 on the imaginary axis: |omega h| <= 2 sqrt(2)). */
@@ -356,6 +425,7 @@ int main(void) {
   }
   test_model_a_trim(ctx);
   test_model_a_sim(ctx);
+  test_model_a_forward(ctx);
   test_model_a_periodic(ctx);
   ab_coupling_blade_destroy(&bl);
   ab_input_model_destroy(&model);
