@@ -5,8 +5,61 @@
 #include <stdio.h>
 
 #include "cli/cli.h"
+#include "cli/plot.h"
 #include "cli/struct_common.h"
 #include "coupling/ab_coupling.h"
+
+/* --plot: blade 0's tip flap and lag (m) and torsion (deg), the hub forces (N) and moments (N m) in the hub frame
+ * against revolutions; the averaged last revolution marked. */
+static ab_status plot_history(ab_ctx *ctx, const ab_cli_common *c, const char *file, const ab_coupling_rotor *rot,
+                              const double *rows, int nrow, double omega, const char *title) {
+  ab_status st = AB_OK;
+  double *x = NULL, *col = NULL;
+  const int nc = ab_coupling_history_columns(rot), nb = ab_coupling_rotor_n_blades(rot);
+  const int hub = 2 + 12 * nb;
+  /* panels: tip flap + lag, tip torsion, hub forces, hub moments */
+  static const char *tnames[3] = {"tip flap w (blade 1)", "tip lag v (blade 1)", "tip torsion (blade 1)"};
+  static const char *fn[3] = {"X (aft)", "Y (starboard)", "Z (thrust)"},
+                    *mn[3] = {"L (roll, about X)", "M (pitch, about Y)", "N (about Z, -torque)"};
+  AB_ALLOC(x, nrow);
+  AB_ALLOC(col, (size_t)9 * nrow);
+  for (int i = 0; i < nrow; i++) {
+    const double *rw = rows + (size_t)i * nc;
+    x[i] = rw[0] * omega / (2.0 * AB_PI);
+    col[i] = rw[2];
+    col[nrow + i] = rw[3];
+    col[2 * nrow + i] = rw[4];
+    for (int d = 0; d < 6; d++) col[(size_t)(3 + d) * nrow + i] = rw[hub + d];
+  }
+  ab_plot_series s0[2], s1[1], s2[3], s3[3];
+  for (int k = 0; k < 2; k++) s0[k] = (ab_plot_series){tnames[k], nrow, x, col + (size_t)k * nrow, AB_PLOT_LINES, 0, 0};
+  s1[0] = (ab_plot_series){tnames[2], nrow, x, col + 2 * (size_t)nrow, AB_PLOT_LINES, 0, 0};
+  for (int k = 0; k < 3; k++) {
+    s2[k] = (ab_plot_series){fn[k], nrow, x, col + (size_t)(3 + k) * nrow, AB_PLOT_LINES, 0, 0};
+    s3[k] = (ab_plot_series){mn[k], nrow, x, col + (size_t)(6 + k) * nrow, AB_PLOT_LINES, 0, 0};
+    ab_cli_plot_series_look(k, &s2[k]);
+    ab_cli_plot_series_look(k, &s3[k]);
+  }
+  for (int k = 0; k < 2; k++) ab_cli_plot_series_look(k, &s0[k]);
+  ab_cli_plot_series_look(2, &s1[0]);
+  char mark[256];
+  const double last = x[nrow - 1] - 1.0;
+  snprintf(mark, sizeof mark,
+           "set arrow from first %.17g, graph 0 to first %.17g, graph 1 nohead dt 2 lc rgb 'gray40'\n"
+           "set label 'averaged revolution' at first %.17g, graph 0.93 right offset -0.5,0 tc rgb 'gray40'",
+           last, last, last);
+  const ab_plot pan[4] = {{NULL, "", "revolutions", "tip deflection [m]", 0, 0, 0, 0, mark, 2, s0},
+                          {NULL, "", "revolutions", "tip torsion [deg]", 0, 0, 0, 0, mark, 1, s1},
+                          {NULL, "", "revolutions", "hub force [N]", 0, 0, 0, 0, mark, 3, s2},
+                          {NULL, "", "revolutions", "hub moment [N m]", 0, 0, 0, 0, mark, 3, s3}};
+  char buf[4096];
+  AB_TRY(ab_cli_plot_panels(ctx, ab_cli_out_path(c, file, buf, sizeof buf), title, 4, pan));
+  ab_cli_wrote(c, buf);
+cleanup:
+  ab_free(x);
+  ab_free(col);
+  return st;
+}
 
 int ab_cli_simulate(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
   ab_status st = AB_OK;
@@ -17,12 +70,14 @@ int ab_cli_simulate(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
   ab_coupling_sim_summary sum;
   double dpsi = 0.0, coll = 0.0, mu = 0.0;
   int revs = 0, modes = 0;
-  const char *hist = NULL;
+  const char *hist = NULL, *plot = NULL;
+  double *rows = NULL;
+  int nrow = 0;
   char hbuf[4096];
   const int rr = ab_cli_opt_int(ctx, a, "revs", &revs), rd = ab_cli_opt_double(ctx, a, "dpsi", &dpsi);
   const int rc = ab_cli_opt_double(ctx, a, "collective", &coll), rm = ab_cli_opt_double(ctx, a, "mu", &mu);
   const int rn = ab_cli_opt_int(ctx, a, "modes", &modes);
-  const int rh = ab_cli_opt_str(a, "history", &hist);
+  const int rh = ab_cli_opt_str(a, "history", &hist), rp = ab_cli_opt_str(a, "plot", &plot);
   const char *integ_name = NULL;
   const int ri = ab_cli_opt_str(a, "integrator", &integ_name);
   const char *path = ab_cli_positional(a, 0);
@@ -37,6 +92,7 @@ int ab_cli_simulate(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
   AB_CHECK(rm == 0 || mu >= 0.0, AB_E_USAGE, "simulate: --mu must be >= 0, got %g", mu);
   AB_CHECK(rn == 0 || modes >= 1, AB_E_USAGE, "simulate: --modes must be >= 1, got %d", modes);
   AB_CHECK(rh == 0 || hist, AB_E_USAGE, "simulate: --history needs a FILE.csv");
+  AB_CHECK(rp == 0 || plot, AB_E_USAGE, "simulate: --plot needs a FILE.png, .svg or .pdf");
   ab_coupling_opts_default(&o);
   o.integrator = AB_COUPLING_AUTO;
   if (ri) AB_TRY(ab_coupling_integrator_parse(ctx, integ_name, &o.integrator));
@@ -59,9 +115,19 @@ int ab_cli_simulate(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
   }
   AB_TRY(ab_coupling_rotor_init(ctx, rot, 0.0, 1));
   const char *hpath = hist ? ab_cli_out_path(c, hist, hbuf, sizeof hbuf) : NULL;
-  st = ab_coupling_simulate(ctx, rot, revs, hpath, &sum);
+  st = ab_coupling_simulate_rows(ctx, rot, revs, hpath, plot ? &rows : NULL, &nrow, &sum);
   if (st != AB_OK && st != AB_E_DIVERGED) goto cleanup;
   if (hpath) ab_cli_wrote(c, hpath);
+  if (plot && nrow > 1) {
+    char title[256];
+    snprintf(title, sizeof title, "simulate %s: %d revolutions, %s", path, revs,
+             ab_coupling_integrator_name(ab_coupling_rotor_integrator(rot)));
+    const ab_status ps = plot_history(ctx, c, plot, rot, rows, nrow, ab_coupling_rotor_omega(rot), title);
+    if (ps != AB_OK) {
+      st = ps;
+      goto cleanup;
+    }
+  }
   if (c->json) {
     cJSON *j = cJSON_CreateObject(), *mean = cJSON_CreateObject();
     cJSON_AddStringToObject(j, "command", "simulate");
@@ -114,6 +180,7 @@ int ab_cli_simulate(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
     if (hpath) printf("history  %s\n", hpath);
   }
 cleanup:
+  ab_free(rows);
   ab_coupling_rotor_destroy(&rot);
   ab_coupling_blade_destroy(&bl);
   ab_input_model_destroy(&model);

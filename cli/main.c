@@ -47,7 +47,7 @@ static const command commands[] = {
      "stiffness-factor study: frequencies versus H (H scales structural stiffness only)", 0},
     {"simulate", ab_cli_simulate,
      "aeroblade simulate MODEL [--revs N] [--dpsi DEG] [--collective DEG] [--mu X] [--modes N] [--history FILE.csv]\n"
-     "                         [--integrator etd|etdrk4|rk4|abm4|auto] [--json]",
+     "                         [--plot FILE.png|.svg|.pdf] [--integrator etd|etdrk4|rk4|abm4|auto] [--json]",
      "time simulation of the modal-reduced aeroelastic rotor (history CSV, real-time factor)", 0},
     {"trim", ab_cli_trim,
      "aeroblade trim MODEL --ct X [--mu X] [--modes N] [--integrator etd|etdrk4|rk4|abm4|auto] [--json]\n"

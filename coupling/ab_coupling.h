@@ -208,8 +208,8 @@ typedef enum ab_coupling_periodic_method {
 typedef struct ab_coupling_periodic_opts {
   int max_revs;    /* revolutions before giving up (default 200; fixed-point iteration) */
   double tol;      /* convergence: max change of the once-per-rev state relative to its scale: displacements on
-                      max |q|, rates on max(max |q'|, Omega max |q|), inflow states on max(|x|, 1e-3 max |x|, 1e-6) (default 1e-8);
-                      the Newton residual is measured the same way */
+                      max |q|, rates on max(max |q'|, Omega max |q|), inflow states on max(|x|, 1e-3 max |x|, 1e-6) (default
+                      1e-8);      the Newton residual is measured the same way */
   int accelerate;  /* revolutions (default 4) after each of which a dynamic inflow state is reset to the
                       steady inflow of that revolution's mean loads (CT, CMx, CMy); 0 = none */
   int extrapolate; /* K (default 6, at most 12; 0 = off): after the acceleration revolutions, every K + 2
@@ -358,6 +358,13 @@ typedef struct ab_coupling_sim_summary {
  * inflow states. On divergence returns AB_E_DIVERGED and summary->diverged = 1. */
 ab_status ab_coupling_simulate(ab_ctx *ctx, ab_coupling_rotor *rotor, int revs, const char *history_path,
                                ab_coupling_sim_summary *summary);
+/* As ab_coupling_simulate, and the history rows (the CSV's columns, ab_coupling_history_columns per row, one row per
+ * step and the final state; allocated with ab_malloc, the caller frees them with ab_free) in *rows (may be NULL). */
+ab_status ab_coupling_simulate_rows(ab_ctx *ctx, ab_coupling_rotor *rotor, int revs, const char *history_path,
+                                    double **rows, int *nrow, ab_coupling_sim_summary *summary);
+/* Columns of a history row: time, psi (deg), per blade tip w, v, phi (deg), their rates, root Fx..Mz, hub fixed
+ * Fx..Mz, hub rotating Fx..Mz, ct, cq, cp, inflow states. */
+int ab_coupling_history_columns(const ab_coupling_rotor *rotor);
 
 /* ---- H-study response (for `aeroblade hstudy --response`) ---------------------------------------
  * Tip flap displacement (m) and velocity (m/s) of blade 0 versus time for the stiffness factor H:

@@ -45,8 +45,9 @@ static ab_status write_history(ab_ctx *ctx, const ab_coupling_rotor *r, const ch
   static const char *load[6] = {"Fx", "Fy", "Fz", "Mx", "My", "Mz"};
   AB_TRY(ab_atomic_file_open(ctx, path, &af));
   FILE *f = (FILE *)ab_atomic_file_stream(af);
-  fprintf(f, "# aeroblade simulate: SI units, angles deg; root loads blade frame about the root point; hub loads "
-             "about the rotor centre (fixed: X aft, Y starboard, Z up; rot: rotating with blade 0)\n");
+  fprintf(f,
+          "# aeroblade simulate: SI units, angles deg; root loads blade frame about the root point; hub loads "
+          "about the rotor centre (fixed: X aft, Y starboard, Z up; rot: rotating with blade 0)\n");
   fprintf(f, "time,psi");
   for (int b = 0; b < r->nb; b++) {
     fprintf(f, ",b%d_tip_w,b%d_tip_v,b%d_tip_phi,b%d_tip_w_dot,b%d_tip_v_dot,b%d_tip_phi_dot", b, b, b, b, b, b);
@@ -59,7 +60,8 @@ static ab_status write_history(ab_ctx *ctx, const ab_coupling_rotor *r, const ch
   fprintf(f, "\n");
   const int nc = n_columns(r);
   for (int i = 0; i < nrow; i++) {
-    for (int c = 0; c < nc; c++) fprintf(f, c ? ",%.9g" : "%.9g", rows[(size_t)i * (size_t)nc + (size_t)c]);
+    /* 17 significant digits: every value read back as the double that was computed */
+    for (int c = 0; c < nc; c++) fprintf(f, c ? ",%.17g" : "%.17g", rows[(size_t)i * (size_t)nc + (size_t)c]);
     fprintf(f, "\n");
   }
   AB_TRY(ab_atomic_file_commit(ctx, &af));
@@ -68,15 +70,24 @@ cleanup:
   return st;
 }
 
+int ab_coupling_history_columns(const ab_coupling_rotor *r) { return n_columns(r); }
+
 ab_status ab_coupling_simulate(ab_ctx *ctx, ab_coupling_rotor *r, int revs, const char *history_path,
                                ab_coupling_sim_summary *sum) {
+  return ab_coupling_simulate_rows(ctx, r, revs, history_path, NULL, NULL, sum);
+}
+
+ab_status ab_coupling_simulate_rows(ab_ctx *ctx, ab_coupling_rotor *r, int revs, const char *history_path,
+                                    double **rows_out, int *nrow_out, ab_coupling_sim_summary *sum) {
   ab_status st = AB_OK, run = AB_OK;
   double *rows = NULL;
+  if (rows_out) *rows_out = NULL;
+  if (nrow_out) *nrow_out = 0;
   ab_coupling_output o;
   AB_CHECK(r && sum && revs >= 1, AB_E_USAGE, "simulate: need at least 1 revolution (got %d)", revs);
   memset(sum, 0, sizeof *sum);
   const int N = r->spr, nsteps = revs * N, nc = n_columns(r);
-  if (history_path) AB_ALLOC(rows, (size_t)(nsteps + 1) * (size_t)nc);
+  if (history_path || rows_out) AB_ALLOC(rows, (size_t)(nsteps + 1) * (size_t)nc);
   int nrow = 0, steps = 0;
   const double t0 = now_seconds(), time0 = r->time;
   /* all but the last revolution: plain steps (history rows when asked) */
@@ -130,10 +141,15 @@ ab_status ab_coupling_simulate(ab_ctx *ctx, ab_coupling_rotor *r, int revs, cons
     sum->diverged = 1;
     sum->diverged_time = r->time;
   }
-  if (rows) {
+  if (rows && history_path) {
     /* the history up to the last good step is written even after a divergence */
     ab_status wst = write_history(ctx, r, history_path, nrow, rows);
     if (run == AB_OK) run = wst;
+  }
+  if (rows_out) {
+    *rows_out = rows;
+    *nrow_out = nrow;
+    rows = NULL;
   }
   st = run;
 cleanup:
@@ -142,8 +158,7 @@ cleanup:
 }
 
 ab_status ab_coupling_h_response(ab_ctx *ctx, const ab_input_model *model, const ab_modal_reduced *red, double H,
-                                 int revs, int n_out, double *time, double *tip_w, double *tip_w_dot,
-                                 int *n_written) {
+                                 int revs, int n_out, double *time, double *tip_w, double *tip_w_dot, int *n_written) {
   ab_status st = AB_OK;
   ab_coupling_rotor *r = NULL;
   ab_coupling_opts o;

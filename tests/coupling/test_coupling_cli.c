@@ -76,6 +76,23 @@ int main(void) {
   }
   AB_TEST_CHECK(rows == 2 + 3 * 120 + 1, "history rows: %d", rows);
 
+  /* --plot: the history drawn (4 panels); a real PNG of plausible size, announced on stderr */
+  snprintf(cmd, sizeof cmd, "%s simulate %s/ghm.yaml --revs 3 --dpsi 3 --plot cli_sim.png", AB_CLI, AB_EXAMPLES_DIR);
+  rc = run(cmd, out, sizeof out, err, sizeof err);
+  {
+    FILE *pf = fopen("cli_sim.png", "rb");
+    unsigned char sig[8] = {0};
+    long size = 0;
+    if (pf) {
+      if (fread(sig, 1, 8, pf) != 8) sig[0] = 0;
+      fseek(pf, 0, SEEK_END);
+      size = ftell(pf);
+      fclose(pf);
+    }
+    AB_TEST_CHECK(rc == 0 && sig[1] == 'P' && sig[2] == 'N' && sig[3] == 'G' && size > 20000 && size < 5000000 &&
+                      strstr(err, "wrote cli_sim.png"),
+                  "simulate --plot: PNG of %ld bytes, announced (%d, %.200s)", size, rc, err);
+  }
   /* usage errors: exit 1 with the message on stderr */
   snprintf(cmd, sizeof cmd, "%s simulate", AB_CLI);
   rc = run(cmd, out, sizeof out, err, sizeof err);
@@ -224,8 +241,8 @@ int main(void) {
   const double zg[4] = {0.0, 0.5, 1.5, 3.0};
   double rg[4] = {NAN, NAN, NAN, NAN};
   for (int k = 0; k < 4; k++) {
-    snprintf(cmd, sizeof cmd, "%s stability %s/ghm.yaml --ct 0.0065 --ground-height %g --json", AB_CLI,
-             AB_EXAMPLES_DIR, zg[k]);
+    snprintf(cmd, sizeof cmd, "%s stability %s/ghm.yaml --ct 0.0065 --ground-height %g --json", AB_CLI, AB_EXAMPLES_DIR,
+             zg[k]);
     rc = run(cmd, out, sizeof out, err, sizeof err);
     j = cJSON_Parse(out);
     const cJSON *pts = j ? cJSON_GetObjectItemCaseSensitive(j, "points") : NULL;
