@@ -743,10 +743,14 @@ cleanup:
 /* ---------------------------------------------------------------------------------------------
  * Model assembly. */
 
-/* r = hub_rad + s (radius - hub_rad); exact at both ends. */
+/* r = hub_rad + s (radius - hub_rad); exact at both ends; snapped to 15 significant digits (the input's decimals
+ * carry no more), so that the binary noise of the product (31.500104999999998 for 31.500105) never reaches a
+ * converted model, whose shortest decimals then read back to the same radii. */
 static double station_r(double hub, double radius, double s) {
   if (s == 1.0) return radius;
-  return hub + s * (radius - hub);
+  char buf[32];
+  snprintf(buf, sizeof buf, "%.15g", hub + s * (radius - hub));
+  return strtod(buf, NULL);
 }
 
 /* Directory of a path ("." when it has none) and a file named relative to it. */
