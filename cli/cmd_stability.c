@@ -125,34 +125,70 @@ int ab_cli_stability(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
     for (int j = 0; j < res[i]->n; j++)
       if (res[i]->modes[j].real > res[li]->modes[lj].real) li = i, lj = j;
   if (plot && rp) {
-    /* real part and frequency versus rotor speed, one curve per label */
+    /* real part and frequency versus rotor speed: each mode followed from speed to speed by its signature
+     * (participation by blade mode, harmonic and inflow) and frequency, the legend naming it at the first speed */
     static ab_plot_series sr[MAX_TRACKS], sf[MAX_TRACKS];
-    static char names[MAX_TRACKS][80];
+    static char names[MAX_TRACKS][96];
+    static int tip[MAX_TRACKS];
     double *x = NULL, *yr = NULL, *yf = NULL;
-    int nt = 0;
-    for (int i = 0; i < n_rpm; i++)
-      for (int j = 0; j < res[i]->n && nt < MAX_TRACKS; j++) {
-        int k = 0;
-        while (k < nt && strcmp(names[k], res[i]->modes[j].label) != 0) k++;
-        if (k == nt) snprintf(names[nt++], sizeof names[0], "%s", res[i]->modes[j].label);
-      }
+    int *used = NULL, nt = 0, maxm = 0;
+    for (int i = 0; i < n_rpm; i++) maxm = res[i]->n > maxm ? res[i]->n : maxm;
     AB_ALLOC(x, n_rpm);
-    AB_ALLOC(yr, (size_t)nt * n_rpm);
-    AB_ALLOC(yf, (size_t)nt * n_rpm);
-    for (int i = 0; i < n_rpm; i++) x[i] = rpm[i];
-    for (int k = 0; k < nt; k++) {
-      for (int i = 0; i < n_rpm; i++) {
-        yr[k * n_rpm + i] = yf[k * n_rpm + i] = NAN;
-        for (int j = 0; j < res[i]->n; j++)
-          if (strcmp(res[i]->modes[j].label, names[k]) == 0 && isnan(yr[k * n_rpm + i])) {
-            yr[k * n_rpm + i] = res[i]->modes[j].real;
-            yf[k * n_rpm + i] = res[i]->modes[j].freq_hz;
+    AB_ALLOC(yr, (size_t)MAX_TRACKS * n_rpm);
+    AB_ALLOC(yf, (size_t)MAX_TRACKS * n_rpm);
+    AB_ALLOC(used, maxm > 0 ? maxm : 1);
+    for (size_t k = 0; k < (size_t)MAX_TRACKS * n_rpm; k++) yr[k] = yf[k] = NAN;
+    for (int i = 0; i < n_rpm; i++) {
+      x[i] = rpm[i];
+      const ab_coupling_stab_result *R = res[i];
+      for (int j = 0; j < R->n; j++) used[j] = 0;
+      if (i > 0) {
+        /* greedy assignment of the branches' last modes to this point's modes, cheapest pair first */
+        const ab_coupling_stab_result *P = res[i - 1];
+        const double Om = rpm[i] * 2.0 * AB_PI / 60.0;
+        for (int pass = 0; pass < nt; pass++) {
+          int bk = -1, bj = -1;
+          double bc = INFINITY;
+          for (int k = 0; k < nt; k++) {
+            if (tip[k] < 0 || !isnan(yr[(size_t)k * n_rpm + i])) continue;
+            const ab_coupling_stab_mode *mp = &P->modes[tip[k]];
+            for (int j = 0; j < R->n; j++) {
+              if (used[j]) continue;
+              const ab_coupling_stab_mode *mj = &R->modes[j];
+              double d = 0.0, na = 0.0, nb2 = 0.0;
+              for (int q = 0; q < mj->n_sig && q < mp->n_sig; q++) {
+                d += mj->sig[q] * mp->sig[q];
+                na += mj->sig[q] * mj->sig[q];
+                nb2 += mp->sig[q] * mp->sig[q];
+              }
+              const double cosv = na > 0.0 && nb2 > 0.0 ? d / sqrt(na * nb2) : 0.0;
+              const double cost = (fabs(mj->omega - mp->omega) + fabs(mj->real - mp->real)) / Om + (1.0 - cosv);
+              if (cost < bc) bc = cost, bk = k, bj = j;
+            }
           }
+          if (bk < 0) break;
+          used[bj] = 1;
+          tip[bk] = bj;
+          yr[(size_t)bk * n_rpm + i] = R->modes[bj].real;
+          yf[(size_t)bk * n_rpm + i] = R->modes[bj].freq_hz;
+        }
+        for (int k = 0; k < nt; k++)
+          if (isnan(yr[(size_t)k * n_rpm + i])) tip[k] = -1; /* a branch that found no mode here ends */
       }
-      sr[k] = (ab_plot_series){names[k], n_rpm, x, yr + k * n_rpm, AB_PLOT_LINESPOINTS, 0, 0};
+      for (int j = 0; j < R->n && nt < MAX_TRACKS; j++)
+        if (!used[j]) {
+          snprintf(names[nt], sizeof names[0], "%s", R->modes[j].label);
+          tip[nt] = j;
+          yr[(size_t)nt * n_rpm + i] = R->modes[j].real;
+          yf[(size_t)nt * n_rpm + i] = R->modes[j].freq_hz;
+          nt++;
+        }
+    }
+    for (int k = 0; k < nt; k++) {
+      sr[k] = (ab_plot_series){names[k], n_rpm, x, yr + (size_t)k * n_rpm, AB_PLOT_LINESPOINTS, 0, 0};
       ab_cli_plot_series_look(k, &sr[k]);
       sf[k] = sr[k];
-      sf[k].y = yf + k * n_rpm;
+      sf[k].y = yf + (size_t)k * n_rpm;
     }
     char extra[256];
     snprintf(extra, sizeof extra, "set arrow from graph 0, first 0 to graph 1, first 0 nohead lw 2 lc rgb 'red'");
@@ -163,8 +199,9 @@ int ab_cli_stability(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
     ab_free(x);
     ab_free(yr);
     ab_free(yf);
+    ab_free(used);
     AB_TRY(st);
-    if (!c->quiet) fprintf(stderr, "wrote %s\n", buf);
+    ab_cli_wrote(c, buf);
   }
   if (c->json) {
     cJSON *j = cJSON_CreateObject(), *pts = cJSON_CreateArray(), *ls = cJSON_CreateObject();

@@ -314,6 +314,7 @@ typedef struct ab_coupling_stab_opts {
 } ab_coupling_stab_opts;
 void ab_coupling_stab_opts_default(ab_coupling_stab_opts *o);
 
+#define AB_COUPLING_STAB_SIG 74
 typedef struct ab_coupling_stab_mode {
   double real;                            /* 1/s, real part of the characteristic exponent (> 0: unstable) */
   double omega;                           /* rad/s, damped frequency >= 0 (fixed frame for multiblade modes) */
@@ -323,6 +324,11 @@ typedef struct ab_coupling_stab_mode {
   int harmonic;         /* multiblade harmonic: 0 collective, m >= 1 cyclic, -1 differential, -2 inflow */
   double participation; /* of the dominant blade mode and harmonic (or of the inflow states) */
   char label[80];
+  /* participation by kept blade mode (sig[0 .. n-1], at most AB_COUPLING_STAB_SIG - 10 of them), by multiblade
+   * harmonic class (sig[n ..]: collective, cyclic 1 .. 7, differential) and of the inflow (last used entry): the
+   * mode's signature for following it along a sweep */
+  double sig[AB_COUPLING_STAB_SIG];
+  int n_sig;
   char blade_label[16]; /* "1F", "1L", "2F", "1T" ("-" for inflow) */
   char frame[10];       /* "fixed" (multiblade) or "rotating" (one blade) */
 } ab_coupling_stab_mode;

@@ -113,6 +113,21 @@ static void classify(const ab_coupling_rotor *r, double complex s0, double perio
       const double p = (cabs(vr[a] * vl[a]) + cabs(vr[a + n] * vl[a + n])) / ptot;
       if (p > best) best = p, bg = g, bi = i;
     }
+  /* the signature: participation by blade mode, by harmonic class, of the inflow */
+  {
+    const int nmode = n < AB_COUPLING_STAB_SIG - 10 ? n : AB_COUPLING_STAB_SIG - 10;
+    for (int k = 0; k < AB_COUPLING_STAB_SIG; k++) md->sig[k] = 0.0;
+    for (int g = 0; g < nb; g++)
+      for (int i = 0; i < n; i++) {
+        const size_t a2 = (size_t)g * 2 * n + i;
+        const double p = (cabs(vr[a2] * vl[a2]) + cabs(vr[a2 + n] * vl[a2 + n])) / ptot;
+        const int hm = g == 0 ? 0 : (g <= 2 * n_cyclic(nb) ? (g + 1) / 2 : 8);
+        if (i < nmode) md->sig[i] += p;
+        md->sig[nmode + (hm < 8 ? hm : 8)] += p;
+      }
+    md->sig[nmode + 9] = pin;
+    md->n_sig = nmode + 10;
+  }
   const int inflow = pin > best;
   const int m = inflow ? 0 : group_harmonic(nb, bg);
   const int cyclic = !inflow && bg > 0 && bg <= 2 * n_cyclic(nb);
