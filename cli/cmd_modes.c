@@ -34,12 +34,15 @@ static ab_status write_shapes(ab_ctx *ctx, const ab_beam *b, const ab_modal_resu
     for (int i = 0; i < ab_beam_n_nodes(b); i++) {
       double q[8];
       AB_TRY(ab_beam_eval(ctx, b, res->shape + (size_t)k * res->n_dof, r[i], q));
-      fprintf(f, "%d,%s,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g", k + 1, res->label[k], res->omega[k] / (2 * AB_PI),
-              r[i], q[AB_BEAM_U], q[AB_BEAM_V], q[AB_BEAM_W], q[AB_BEAM_PHI], q[6], q[7]);
+      /* the shortest decimals that read back as the computed doubles */
+      char nb[32];
+      fprintf(f, "%d,%s,%s", k + 1, res->label[k], ab_fmt_double(nb, sizeof nb, res->omega[k] / (2 * AB_PI)));
+      const double v[7] = {r[i], q[AB_BEAM_U], q[AB_BEAM_V], q[AB_BEAM_W], q[AB_BEAM_PHI], q[6], q[7]};
+      for (int c = 0; c < 7; c++) fprintf(f, ",%s", ab_fmt_double(nb, sizeof nb, v[c]));
       if (res->shape_im) {
         AB_TRY(ab_beam_eval(ctx, b, res->shape_im + (size_t)k * res->n_dof, r[i], q));
-        fprintf(f, ",%.9g,%.9g,%.9g,%.9g,%.9g,%.9g", q[AB_BEAM_U], q[AB_BEAM_V], q[AB_BEAM_W], q[AB_BEAM_PHI], q[6],
-                q[7]);
+        const double vi[6] = {q[AB_BEAM_U], q[AB_BEAM_V], q[AB_BEAM_W], q[AB_BEAM_PHI], q[6], q[7]};
+        for (int c = 0; c < 6; c++) fprintf(f, ",%s", ab_fmt_double(nb, sizeof nb, vi[c]));
       }
       fprintf(f, "\n");
     }

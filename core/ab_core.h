@@ -27,29 +27,32 @@ extern "C" {
 
 /* One X-macro list yields both the enum and the message strings (SUNDIALS style).
  * Exit codes of the CLI follow the class: input -> 1, numerical -> 2, internal -> 3. */
-#define AB_STATUS_LIST(X)                                                        \
-  X(AB_OK, 0, "success")                                                         \
-  X(AB_E_INPUT, 1, "invalid input")                                              \
-  X(AB_E_USAGE, 1, "invalid usage or argument")                                  \
-  X(AB_E_IO, 1, "file could not be read or written")                             \
-  X(AB_E_NOT_POSDEF, 2, "matrix not positive definite")                          \
-  X(AB_E_SINGULAR, 2, "matrix singular")                                         \
-  X(AB_E_NO_CONVERGENCE, 2, "iteration did not converge")                        \
-  X(AB_E_DIVERGED, 2, "solution diverged")                                       \
-  X(AB_E_NUMERIC, 2, "numerical failure")                                        \
-  X(AB_E_NOMEM, 3, "out of memory")                                              \
-  X(AB_E_INTERNAL, 3, "internal error")                                          \
+#define AB_STATUS_LIST(X)                                 \
+  X(AB_OK, 0, "success")                                  \
+  X(AB_E_INPUT, 1, "invalid input")                       \
+  X(AB_E_USAGE, 1, "invalid usage or argument")           \
+  X(AB_E_IO, 1, "file could not be read or written")      \
+  X(AB_E_NOT_POSDEF, 2, "matrix not positive definite")   \
+  X(AB_E_SINGULAR, 2, "matrix singular")                  \
+  X(AB_E_NO_CONVERGENCE, 2, "iteration did not converge") \
+  X(AB_E_DIVERGED, 2, "solution diverged")                \
+  X(AB_E_NUMERIC, 2, "numerical failure")                 \
+  X(AB_E_NOMEM, 3, "out of memory")                       \
+  X(AB_E_INTERNAL, 3, "internal error")                   \
   X(AB_E_LIBRARY, 3, "third-party library failure")
 
 typedef enum ab_status {
 #define AB_X_ENUM(name, cls, msg) name,
   AB_STATUS_LIST(AB_X_ENUM)
 #undef AB_X_ENUM
-  AB_STATUS_COUNT
+      AB_STATUS_COUNT
 } ab_status;
 
 /* Short English text of a status ("matrix not positive definite"). Never NULL. */
 const char *ab_status_string(ab_status st);
+/* x as the shortest of %.15g, %.16g, %.17g that strtod reads back to x exactly (never "-0"), for the files the
+ * program writes (CSV tables, histories); buf of at least 32 bytes. Returns buf. */
+const char *ab_fmt_double(char *buf, size_t n, double x);
 /* Symbolic name of a status ("AB_E_NOT_POSDEF"). Never NULL. */
 const char *ab_status_name(ab_status st);
 /* Process exit code class of a status: 0 ok, 1 bad input/usage, 2 numerical failure, 3 internal. */
@@ -78,10 +81,10 @@ typedef enum ab_severity { AB_SEV_ERROR = 0, AB_SEV_WARNING = 1 } ab_severity;
 typedef struct ab_err {
   ab_status code;
   ab_severity severity;
-  ab_srcloc where;        /* input location, file may be NULL */
-  char where_file[256];   /* copy of where.file (so the record outlives the definition) */
+  ab_srcloc where;      /* input location, file may be NULL */
+  char where_file[256]; /* copy of where.file (so the record outlives the definition) */
   char msg[AB_ERR_MSG_MAX];
-  const char *c_file;     /* C source location, for developers only */
+  const char *c_file; /* C source location, for developers only */
   int c_line;
   const char *c_func;
 } ab_err;
@@ -110,14 +113,14 @@ int ab_err_format(const ab_err *e, char *buf, size_t n);
 
 /* Record an error. Returns `code` so it can be used as `return ab_err_set(...)`.
  * `where` may be AB_SRCLOC_NONE. Use the AB_ERR / AB_ERR_AT macros below. */
-ab_status ab_err_set(ab_ctx *ctx, ab_status code, ab_srcloc where, const char *c_file, int c_line,
-                     const char *c_func, const char *fmt, ...)
+ab_status ab_err_set(ab_ctx *ctx, ab_status code, ab_srcloc where, const char *c_file, int c_line, const char *c_func,
+                     const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 7, 8)))
 #endif
     ;
-ab_status ab_err_vset(ab_ctx *ctx, ab_status code, ab_srcloc where, const char *c_file, int c_line,
-                      const char *c_func, const char *fmt, va_list ap);
+ab_status ab_err_vset(ab_ctx *ctx, ab_status code, ab_srcloc where, const char *c_file, int c_line, const char *c_func,
+                      const char *fmt, va_list ap);
 void ab_warn_set(ab_ctx *ctx, ab_srcloc where, const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 3, 4)))
@@ -133,32 +136,32 @@ void ab_warn_set(ab_ctx *ctx, ab_srcloc where, const char *fmt, ...)
  *   AB_CHECK_AT(cond, code, loc,..) same with an input location
  *   AB_ALLOC(p, n)                  p = ab_calloc(ctx, n, sizeof *p), jump to cleanup on failure
  * Internal invariants use assert() (debug builds only). */
-#define AB_TRY(expr)                                                                               \
-  do {                                                                                             \
-    st = (expr);                                                                                   \
-    if (st != AB_OK) goto cleanup;                                                                 \
+#define AB_TRY(expr)               \
+  do {                             \
+    st = (expr);                   \
+    if (st != AB_OK) goto cleanup; \
   } while (0)
-#define AB_CHECK(cond, code, ...)                                                                  \
-  do {                                                                                             \
-    if (!(cond)) {                                                                                 \
-      st = AB_ERR(ctx, (code), __VA_ARGS__);                                                       \
-      goto cleanup;                                                                                \
-    }                                                                                              \
+#define AB_CHECK(cond, code, ...)            \
+  do {                                       \
+    if (!(cond)) {                           \
+      st = AB_ERR(ctx, (code), __VA_ARGS__); \
+      goto cleanup;                          \
+    }                                        \
   } while (0)
-#define AB_CHECK_AT(cond, code, loc, ...)                                                          \
-  do {                                                                                             \
-    if (!(cond)) {                                                                                 \
-      st = AB_ERR_AT(ctx, (code), (loc), __VA_ARGS__);                                             \
-      goto cleanup;                                                                                \
-    }                                                                                              \
+#define AB_CHECK_AT(cond, code, loc, ...)              \
+  do {                                                 \
+    if (!(cond)) {                                     \
+      st = AB_ERR_AT(ctx, (code), (loc), __VA_ARGS__); \
+      goto cleanup;                                    \
+    }                                                  \
   } while (0)
-#define AB_ALLOC(p, n)                                                                             \
-  do {                                                                                             \
-    (p) = ab_calloc(ctx, (size_t)(n), sizeof *(p));                                                \
-    if (!(p)) {                                                                                    \
-      st = AB_E_NOMEM;                                                                             \
-      goto cleanup;                                                                                \
-    }                                                                                              \
+#define AB_ALLOC(p, n)                              \
+  do {                                              \
+    (p) = ab_calloc(ctx, (size_t)(n), sizeof *(p)); \
+    if (!(p)) {                                     \
+      st = AB_E_NOMEM;                              \
+      goto cleanup;                                 \
+    }                                               \
   } while (0)
 
 /* ------------------------------------------------------------------------------------------------
@@ -180,8 +183,8 @@ long ab_ctx_alloc_count(const ab_ctx *ctx);
 /* ------------------------------------------------------------------------------------------------
  * Small shared numeric helpers and constants. */
 #define AB_PI 3.14159265358979323846
-#define AB_DEG (AB_PI / 180.0)       /* multiply degrees by AB_DEG to get radians */
-#define AB_RPM (2.0 * AB_PI / 60.0)  /* multiply rpm by AB_RPM to get rad/s */
+#define AB_DEG (AB_PI / 180.0)      /* multiply degrees by AB_DEG to get radians */
+#define AB_RPM (2.0 * AB_PI / 60.0) /* multiply rpm by AB_RPM to get rad/s */
 
 /* Growable array of doubles (used by readers and result objects). */
 typedef struct ab_vec {

@@ -2,14 +2,14 @@
  * growable vectors, atomic file output.
  * SPDX-License-Identifier: GPL-2.0-or-later */
 #define _POSIX_C_SOURCE 200809L
-#include "ab_core.h"
-
 #include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <unistd.h>
+
+#include "ab_core.h"
 
 struct ab_ctx {
   ab_err err[AB_CTX_MAX_ERRORS];
@@ -20,7 +20,7 @@ struct ab_ctx {
   long alloc_count;
   long alloc_fail_at; /* absolute count at which allocations start failing; 0 = never */
   int alloc_sticky;
-  int write_fail_in;  /* countdown of atomic commits until one fails; 0 = never */
+  int write_fail_in; /* countdown of atomic commits until one fails; 0 = never */
 };
 
 static const struct {
@@ -89,8 +89,8 @@ int ab_err_format(const ab_err *e, char *buf, size_t n) {
   return snprintf(buf, n, "aeroblade: %s: %s", sev, e->msg);
 }
 
-static void fill_record(ab_err *e, ab_status code, ab_severity sev, ab_srcloc where, const char *c_file,
-                        int c_line, const char *c_func, const char *fmt, va_list ap) {
+static void fill_record(ab_err *e, ab_status code, ab_severity sev, ab_srcloc where, const char *c_file, int c_line,
+                        const char *c_func, const char *fmt, va_list ap) {
   e->code = code;
   e->severity = sev;
   e->where = where;
@@ -105,8 +105,8 @@ static void fill_record(ab_err *e, ab_status code, ab_severity sev, ab_srcloc wh
   e->c_func = c_func;
 }
 
-ab_status ab_err_vset(ab_ctx *ctx, ab_status code, ab_srcloc where, const char *c_file, int c_line,
-                      const char *c_func, const char *fmt, va_list ap) {
+ab_status ab_err_vset(ab_ctx *ctx, ab_status code, ab_srcloc where, const char *c_file, int c_line, const char *c_func,
+                      const char *fmt, va_list ap) {
   if (!ctx) return code;
   if (ctx->n_err >= AB_CTX_MAX_ERRORS) {
     ctx->n_dropped++;
@@ -116,8 +116,8 @@ ab_status ab_err_vset(ab_ctx *ctx, ab_status code, ab_srcloc where, const char *
   return code;
 }
 
-ab_status ab_err_set(ab_ctx *ctx, ab_status code, ab_srcloc where, const char *c_file, int c_line,
-                     const char *c_func, const char *fmt, ...) {
+ab_status ab_err_set(ab_ctx *ctx, ab_status code, ab_srcloc where, const char *c_file, int c_line, const char *c_func,
+                     const char *fmt, ...) {
   va_list ap;
   va_start(ap, fmt);
   ab_err_vset(ctx, code, where, c_file, c_line, c_func, fmt, ap);
@@ -226,8 +226,7 @@ struct ab_atomic_file {
 ab_status ab_atomic_tmpname(ab_ctx *ctx, const char *path, char *tmp_out, size_t n) {
   static const char *suffix = ".tmp.XXXXXX";
   int fd;
-  if (strlen(path) + strlen(suffix) + 1 > n)
-    return AB_ERR(ctx, AB_E_IO, "output path too long: %s", path);
+  if (strlen(path) + strlen(suffix) + 1 > n) return AB_ERR(ctx, AB_E_IO, "output path too long: %s", path);
   snprintf(tmp_out, n, "%s%s", path, suffix);
   fd = mkstemp(tmp_out);
   if (fd < 0) return AB_ERR(ctx, AB_E_IO, "cannot create a file next to %s: %s", path, strerror(errno));
@@ -319,4 +318,13 @@ void ab_atomic_file_abort(ab_atomic_file **af) {
   free(a->tmp);
   free(a);
   *af = NULL;
+}
+
+const char *ab_fmt_double(char *buf, size_t n, double x) {
+  if (x == 0.0) x = 0.0; /* no "-0" */
+  for (int prec = 15; prec <= 17; prec++) {
+    snprintf(buf, n, "%.*g", prec, x);
+    if (strtod(buf, NULL) == x) break;
+  }
+  return buf;
 }

@@ -60,8 +60,10 @@ static ab_status write_history(ab_ctx *ctx, const ab_coupling_rotor *r, const ch
   fprintf(f, "\n");
   const int nc = n_columns(r);
   for (int i = 0; i < nrow; i++) {
-    /* 17 significant digits: every value read back as the double that was computed */
-    for (int c = 0; c < nc; c++) fprintf(f, c ? ",%.17g" : "%.17g", rows[(size_t)i * (size_t)nc + (size_t)c]);
+    /* the shortest decimals that read back as the computed doubles */
+    char nb[32];
+    for (int c = 0; c < nc; c++)
+      fprintf(f, c ? ",%s" : "%s", ab_fmt_double(nb, sizeof nb, rows[(size_t)i * (size_t)nc + (size_t)c]));
     fprintf(f, "\n");
   }
   AB_TRY(ab_atomic_file_commit(ctx, &af));
