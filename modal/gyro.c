@@ -544,13 +544,14 @@ ab_status ab_modal_gyro_solve(ab_ctx *ctx, ab_modal_gyro *g, double H, double Om
   if (g->sigma == 0) g->sigma = -1e-3;
   {
     double tf = now_s();
-    st = factor_shift(ctx, g, H, Omega, dp, g->sigma);
+    /* a singular shifted matrix: farther shifts, tried without recording their errors in the caller's context (the
+     * last one is repeated with it, so that a failure is reported once) */
+    st = factor_shift(NULL, g, H, Omega, dp, g->sigma);
     for (int tries = 0; st == AB_E_SINGULAR && tries < 6; tries++) {
-      ab_ctx_clear(ctx);
       g->sigma *= 3.7;
-      st = factor_shift(ctx, g, H, Omega, dp, g->sigma);
+      st = factor_shift(NULL, g, H, Omega, dp, g->sigma);
     }
-    if (st != AB_OK) goto cleanup;
+    if (st != AB_OK) AB_TRY(factor_shift(ctx, g, H, Omega, dp, g->sigma));
     res->stats.seconds_factor = now_s() - tf;
   }
   res->stats.sigma = g->sigma;
@@ -558,7 +559,7 @@ ab_status ab_modal_gyro_solve(ab_ctx *ctx, ab_modal_gyro *g, double H, double Om
   if (g->opts.method == AB_MODAL_DENSE) {
     AB_TRY(solve_dense(ctx, g, res));
     res->stats.seconds_eigen = now_s() - t0;
-    return AB_OK;
+    goto cleanup;
   }
   iparam[0] = 1;
   iparam[2] = g->opts.max_iter;
@@ -576,16 +577,14 @@ ab_status ab_modal_gyro_solve(ab_ctx *ctx, ab_modal_gyro *g, double H, double Om
       break;
     }
   }
-  if (info < 0 || (info == 1 && iparam[4] < g->nev / 2))
-    return AB_ERR(ctx, AB_E_NO_CONVERGENCE,
-                  "ARPACK (dnaupd) failed for the gyroscopic/damped problem: info %d (%s), %d of %d eigenvalues converged "
-                  "after %d restarts: ask for fewer modes or raise the iteration limit",
-                  info, arpack_info_text(info), iparam[4], g->nev, iparam[2]);
+  AB_CHECK(!(info < 0 || (info == 1 && iparam[4] < g->nev / 2)), AB_E_NO_CONVERGENCE,
+           "ARPACK (dnaupd) failed for the gyroscopic/damped problem: info %d (%s), %d of %d eigenvalues converged after "
+           "%d restarts: ask for fewer modes or raise the iteration limit",
+           info, arpack_info_text(info), iparam[4], g->nev, iparam[2]);
   dneupd_c(1, "A", g->select, g->dr, g->di, g->z, N, g->sigma, 0.0, g->workev, "I", N, "LM", g->nev, g->opts.tol, g->resid,
            g->ncv, g->v, N, iparam, ipntr, g->workd, g->workl, lworkl, &info);
-  if (info != 0)
-    return AB_ERR(ctx, AB_E_NO_CONVERGENCE, "ARPACK (dneupd) failed for the gyroscopic/damped problem: info %d (%s)", info,
-                  arpack_info_text(info));
+  AB_CHECK(info == 0, AB_E_NO_CONVERGENCE, "ARPACK (dneupd) failed for the gyroscopic/damped problem: info %d (%s)",
+           info, arpack_info_text(info));
   nconv = iparam[4];
   res->stats.iterations = iparam[2];
   res->stats.n_converged = nconv;
