@@ -13,3 +13,5 @@ add_test(NAME cli_fan_hstudy COMMAND ${AB_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/t
 add_test(NAME cli_examples COMMAND ${AB_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_examples.py
          --cli $<TARGET_FILE:aeroblade> --examples ${AB_EXAMPLES_DIR} --reference ${AB_REFERENCE_DIR}
          --work ${CMAKE_CURRENT_BINARY_DIR}/examples)
+# without NumPy/SciPy the example check skips (exit 77) instead of passing
+set_tests_properties(cli_examples PROPERTIES SKIP_RETURN_CODE 77)

@@ -11,7 +11,11 @@ coupled real blades, BModes models). For both elements (timoshenko, flt):
     within 0.3 % on the first 10 modes (120 elements).
 Prints the tables (for the issue's closing note) and "N passed, N failed"."""
 import argparse, json, math, os, subprocess, sys
-import numpy as np, scipy.linalg as sl
+try:
+    import numpy as np, scipy.linalg as sl
+except ImportError:
+    print("test_examples.py: NumPy/SciPy not installed (Debian python3-scipy): skipped")
+    sys.exit(77)
 
 ap = argparse.ArgumentParser()
 ap.add_argument("--cli"); ap.add_argument("--examples"); ap.add_argument("--reference"); ap.add_argument("--work")

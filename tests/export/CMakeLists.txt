@@ -20,4 +20,4 @@ ab_test(test_runtime SOURCES test_runtime.c LIBS ab_coupling ab_modal ab_beam ab
 # GNU Octave as a second independent consumer (load_aeroblade.m); skipped (77) without octave-cli
 add_test(NAME test_export_octave COMMAND ${AB_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_octave.py
          --cli $<TARGET_FILE:aeroblade> --demo $<TARGET_FILE:flightmodel_demo> --examples ${AB_EXAMPLES_DIR} --work ${CMAKE_CURRENT_BINARY_DIR}/octave)
-set_tests_properties(test_export_octave PROPERTIES SKIP_RETURN_CODE 77)
+set_tests_properties(test_export_octave test_export_scipy test_mat5_check PROPERTIES SKIP_RETURN_CODE 77)

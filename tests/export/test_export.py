@@ -6,9 +6,13 @@ frequencies and damping at the reference condition, K(Omega) rebuilt at other ro
 and the CLI's usage errors.  SPDX-License-Identifier: GPL-2.0-or-later"""
 import argparse, hashlib, json, os, shutil, subprocess, sys
 
-import numpy as np
-import scipy.io as sio
-import scipy.linalg as sl
+try:
+    import numpy as np
+    import scipy.io as sio
+    import scipy.linalg as sl
+except ImportError:
+    print("test_export.py: NumPy/SciPy not installed (Debian python3-scipy): skipped")
+    sys.exit(77)
 
 ap = argparse.ArgumentParser()
 ap.add_argument("--cli", required=True)

@@ -19,8 +19,12 @@ crash", issue 8 fuzz findings in tests/reliability/crashers/).
 SPDX-License-Identifier: GPL-2.0-or-later"""
 import argparse, os, random, struct, subprocess, sys
 
-import numpy as np
-import scipy.io as sio
+try:
+    import numpy as np
+    import scipy.io as sio
+except ImportError:
+    print("test_mat5.py: NumPy/SciPy not installed (Debian python3-scipy): skipped")
+    sys.exit(77)
 
 ap = argparse.ArgumentParser()
 ap.add_argument("--cli", required=True)

@@ -8,8 +8,12 @@ SciPy on the same file. Exit 77 (ctest: skipped) when octave-cli is not installe
 installs it (Debian octave, octave-control).  SPDX-License-Identifier: GPL-2.0-or-later"""
 import argparse, json, os, shutil, subprocess, sys
 
-import numpy as np
-import scipy.io as sio
+try:
+    import numpy as np
+    import scipy.io as sio
+except ImportError:
+    print("test_octave.py: NumPy/SciPy not installed (Debian python3-scipy): skipped")
+    sys.exit(77)
 
 ap = argparse.ArgumentParser()
 ap.add_argument("--cli", required=True)
