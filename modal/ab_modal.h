@@ -25,37 +25,37 @@ extern "C" {
 typedef enum ab_modal_method { AB_MODAL_ARPACK = 0, AB_MODAL_DENSE = 1 } ab_modal_method;
 
 typedef struct ab_modal_opts {
-  int n_modes;           /* modes wanted, lowest first (default 10) */
-  ab_modal_method method;/* default AB_MODAL_ARPACK */
-  double tol;            /* ARPACK relative tolerance (default 1e-13; never 0) */
-  int max_iter;          /* ARPACK restarts (default 1000) */
-  int ncv;               /* Lanczos vectors; 0 = automatic (max(2 n_modes + 1, 20), <= n) */
-  int auto_shift;        /* 1 (default): sigma chosen automatically so that K - sigma M is positive definite */
-  double sigma;          /* shift in (rad/s)^2 when auto_shift = 0 */
+  int n_modes;            /* modes wanted, lowest first (default 10) */
+  ab_modal_method method; /* default AB_MODAL_ARPACK */
+  double tol;             /* ARPACK relative tolerance (default 1e-13; never 0) */
+  int max_iter;           /* ARPACK restarts (default 1000) */
+  int ncv;                /* Lanczos vectors; 0 = automatic (max(2 n_modes + 1, 20), <= n) */
+  int auto_shift;         /* 1 (default): sigma chosen automatically so that K - sigma M is positive definite */
+  double sigma;           /* shift in (rad/s)^2 when auto_shift = 0 */
   /* automatic shift (auto_shift = 1): sigma = 0 is tried first; when K is singular or indefinite,
    * sigma_k = -shift_start * s_ref * shift_growth^(k-1), k = 1..max_shift_tries, with
    * s_ref = max_i K_ii / M_ii (the stiffness-to-mass scale of the model); a solver object first
    * retries the shift that worked in its previous solve (sweeps). */
-  double shift_start;    /* default 1e-14 (~50 eps: about the smallest shift that survives rounding) */
-  double shift_growth;   /* default 10 */
-  int max_shift_tries;   /* default 20 (numeric factorisations after sigma = 0) */
-  double sym_tol;        /* default 1e-10: M, Ke, Komega must satisfy max |A - A^T| <= sym_tol max |A| */
+  double shift_start;  /* default 1e-14 (~50 eps: about the smallest shift that survives rounding) */
+  double shift_growth; /* default 10 */
+  int max_shift_tries; /* default 20 (numeric factorisations after sigma = 0) */
+  double sym_tol;      /* default 1e-10: M, Ke, Komega must satisfy max |A - A^T| <= sym_tol max |A| */
 } ab_modal_opts;
 
 void ab_modal_opts_default(ab_modal_opts *opts);
 
 typedef struct ab_modal_stats {
-  int iterations;    /* ARPACK restarts (iparam[2]) */
-  int n_op;          /* operator applications (solves) */
+  int iterations; /* ARPACK restarts (iparam[2]) */
+  int n_op;       /* operator applications (solves) */
   int n_converged;
-  int n_factor;      /* numeric factorisations (shift retries included) */
-  double sigma;      /* shift used */
+  int n_factor; /* numeric factorisations (shift retries included) */
+  double sigma; /* shift used */
   double seconds_factor, seconds_eigen;
 } ab_modal_stats;
 
 /* One set of modes. Arrays have n entries; shape is n_dof x n, column-major, M-orthonormal. */
 typedef struct ab_modal_result {
-  int n;              /* modes returned */
+  int n; /* modes returned */
   int n_dof;
   double *omega2;     /* eigenvalues omega^2 (rad^2/s^2), increasing; may be negative (unstable) */
   double *omega;      /* rad/s: sqrt(omega2) (negative eigenvalues: -sqrt(-omega2)) */
@@ -70,10 +70,10 @@ typedef struct ab_modal_result {
   char (*label)[8];   /* "1F", "2L", "1T", "1A" */
   double *residual;   /* ||K x - omega^2 M x|| / (||K x|| + |omega^2| ||M x||) */
   ab_modal_stats stats;
-  int n_max;          /* capacity in modes (set by ab_modal_result_create) */
-  double cluster_rtol;/* ab_modal_classify: consecutive modes with |omega2_j+1 - omega2_j| <= cluster_rtol |omega2_j+1|
-                         form one degenerate eigenspace, whose shapes are rotated to separate the kinds
-                         (default 1e-8, set by ab_modal_result_create; 0 disables) */
+  int n_max;           /* capacity in modes (set by ab_modal_result_create) */
+  double cluster_rtol; /* ab_modal_classify: consecutive modes with |omega2_j+1 - omega2_j| <= cluster_rtol |omega2_j+1|
+                          form one degenerate eigenspace, whose shapes are rotated to separate the kinds
+                          (default 1e-8, set by ab_modal_result_create; 0 disables) */
 } ab_modal_result;
 
 ab_status ab_modal_result_create(ab_ctx *ctx, int n_dof, int n_max, ab_modal_result **res);
@@ -90,8 +90,8 @@ ab_status ab_modal_result_complex(ab_ctx *ctx, ab_modal_result *res);
  * AB_E_NUMERIC, AB_E_LIBRARY; shapes are not classified (call ab_modal_classify). */
 typedef struct ab_modal_sym ab_modal_sym;
 
-ab_status ab_modal_sym_create(ab_ctx *ctx, const ab_fem_matrix *M, const ab_fem_matrix *Ke,
-                              const ab_fem_matrix *Komega, const ab_modal_opts *opts, ab_modal_sym **s);
+ab_status ab_modal_sym_create(ab_ctx *ctx, const ab_fem_matrix *M, const ab_fem_matrix *Ke, const ab_fem_matrix *Komega,
+                              const ab_modal_opts *opts, ab_modal_sym **s);
 void ab_modal_sym_destroy(ab_modal_sym **s);
 /* Solve at (H, Omega [rad/s]) into res (created with n_max >= opts->n_modes). No re-analysis. */
 ab_status ab_modal_sym_solve(ab_ctx *ctx, ab_modal_sym *s, double H, double Omega, ab_modal_result *res);
@@ -105,7 +105,9 @@ ab_status ab_modal_classify(ab_ctx *ctx, ab_modal_result *res, const ab_fem_matr
 
 /* Zero-frequency modes of res (solved at H, omega for model's beam; modal/check.c): for a clamped root a singular
  * stiffness, AB_E_SINGULAR located at the section table ("the stiffness is singular: mode N (label) has zero
- * frequency although the root is clamped ..."); for a hinged root a warning per rigid mode. */
+ * frequency although the root is clamped ..."); for a hinged root a warning per rigid mode. Checked first: a
+ * negative omega^2 below -10 eps of the same scale is a static instability (divergence: K(Omega) not positive
+ * definite), AB_E_NUMERIC naming the speed [rad/s and rpm], H and up to three modes (number, label, type, omega^2). */
 ab_status ab_modal_zero_modes(ab_ctx *ctx, const ab_input_model *model, const ab_beam *beam, const ab_modal_result *res,
                               double H, double omega);
 /* A clamped blade's structural stiffness H Ke checked at rest (an undamped solve of mo->n_modes modes at Omega = 0,
@@ -117,7 +119,6 @@ ab_status ab_modal_structural_check(ab_ctx *ctx, const ab_input_model *model, co
 /* Modal assurance criterion between two shapes of length n, weighted by M (M may be NULL: plain). */
 double ab_modal_mac(int n, const double *a, const double *b, const ab_fem_matrix *M);
 
-
 /* ---- sweeps: rotor speed (fan / Campbell diagram) or stiffness factor (H study) ----------------
  * Each point is solved with ab_modal_sym_solve (no re-assembly, no re-analysis, no allocation per
  * point after the first). Branches follow one physical mode across the sweep: at each point the
@@ -125,11 +126,11 @@ double ab_modal_mac(int n, const double *a, const double *b, const ab_fem_matrix
  * greedy by decreasing MAC), so a label never jumps at a crossing or a veering. n_extra more
  * modes than tracked are computed at each point so a branch can be followed when modes reorder. */
 typedef struct ab_modal_sweep_opts {
-  int n_track;        /* branches followed (default 8) */
-  int n_extra;        /* extra modes computed per point for matching (default 4) */
-  double mac_warn;    /* a branch whose neighbour MAC drops below this is flagged (default 0.5) */
+  int n_track;               /* branches followed (default 8) */
+  int n_extra;               /* extra modes computed per point for matching (default 4) */
+  double mac_warn;           /* a branch whose neighbour MAC drops below this is flagged (default 0.5) */
   double southwell_fraction; /* Southwell fit over the points with Omega <= fraction * max Omega (default 0.35) */
-  int max_per_rev;    /* per-rev lines 1..max_per_rev checked for crossings (default 8) */
+  int max_per_rev;           /* per-rev lines 1..max_per_rev checked for crossings (default 8) */
   /* reduced-basis fast path: full (ARPACK) solves at the first and last points; at the others a Rayleigh-Ritz
    * projection of K(H, Omega) on the span of the modes solved so far and of the first point's modes' change along
    * the sweep, (K - sigma M)^{-1} (dH Ke + d(Omega^2) Komega) x (projections precomputed, so a point costs one
@@ -138,34 +139,40 @@ typedef struct ab_modal_sweep_opts {
   int fast;            /* 1 (default) or 0: a full solve at every point */
   double residual_tol; /* default 1e-4 (eigenvalue error ~ residual^2 / relative gap: about 1e-8 or less) */
   int basis_max;       /* cap on the basis size (default 8 x modes solved) */
+  /* 1 (default): a point whose lowest eigenvalue omega^2 of K = H Ke + Omega^2 Komega is negative (below
+   * -10 eps (H max Ke_ii/M_ii + Omega^2 max |Komega_ii|/M_ii), the rounding level of a zero) stops the sweep with
+   * AB_E_NUMERIC: a static instability (divergence), not a mode; the message names the mode's type, omega^2, the
+   * point and the onset, omega^2 interpolated linearly in Omega^2 (or H) between the last stable point and it.
+   * 0: negative omega^2 come back as omega < 0 (generic pencils). */
+  int static_check;
 } ab_modal_sweep_opts;
 
 void ab_modal_sweep_opts_default(ab_modal_sweep_opts *opts);
 
 typedef struct ab_modal_crossing {
-  int branch;      /* 0-based branch index */
-  int per_rev;     /* the n of the n/rev line */
-  double Omega;    /* rad/s where omega_branch(Omega) = n Omega (linear between points) */
+  int branch;   /* 0-based branch index */
+  int per_rev;  /* the n of the n/rev line */
+  double Omega; /* rad/s where omega_branch(Omega) = n Omega (linear between points) */
 } ab_modal_crossing;
 
 typedef struct ab_modal_sweep {
   int n_points, n_branches;
-  double *Omega;        /* n_points rotor speeds (rad/s) */
-  double *H;            /* n_points stiffness factors */
-  double *omega;        /* n_points x n_branches (row per point): branch frequency, rad/s */
-  double *zeta;         /* n_points x n_branches damping ratio */
-  double *energy;       /* n_points x n_branches x AB_BEAM_NKIND */
-  double *mac;          /* n_points x n_branches: MAC with the previous point (1 at the first point) */
-  char (*label)[8];     /* n_branches: label of the branch at the first point */
-  ab_beam_kind *kind;   /* n_branches */
-  double *southwell;    /* n_branches: K in omega^2 = omega_0^2 + K Omega^2 (small-speed fit; NAN if not fitted) */
+  double *Omega;      /* n_points rotor speeds (rad/s) */
+  double *H;          /* n_points stiffness factors */
+  double *omega;      /* n_points x n_branches (row per point): branch frequency, rad/s */
+  double *zeta;       /* n_points x n_branches damping ratio */
+  double *energy;     /* n_points x n_branches x AB_BEAM_NKIND */
+  double *mac;        /* n_points x n_branches: MAC with the previous point (1 at the first point) */
+  char (*label)[8];   /* n_branches: label of the branch at the first point */
+  ab_beam_kind *kind; /* n_branches */
+  double *southwell;  /* n_branches: K in omega^2 = omega_0^2 + K Omega^2 (small-speed fit; NAN if not fitted) */
   int n_crossings;
   ab_modal_crossing *crossings;
-  int n_weak;           /* branches whose MAC dropped below mac_warn somewhere */
+  int n_weak;                          /* branches whose MAC dropped below mac_warn somewhere */
   double seconds_total, seconds_first; /* wall time of the whole sweep and of its first point */
-  int n_full;           /* points solved in full (ARPACK or dense); the rest by the reduced basis */
-  int basis_size;       /* final reduced-basis size */
-  double max_residual;  /* largest residual of any tracked mode over the sweep */
+  int n_full;                          /* points solved in full (ARPACK or dense); the rest by the reduced basis */
+  int basis_size;                      /* final reduced-basis size */
+  double max_residual;                 /* largest residual of any tracked mode over the sweep */
 } ab_modal_sweep;
 
 /* Run a sweep over n_points (H[i], Omega[i]) pairs (H or Omega may be NULL: then 1 / 0 everywhere).
@@ -198,9 +205,9 @@ ab_status ab_modal_damping_from_model(ab_ctx *ctx, const ab_input_model *m, ab_m
 
 typedef struct ab_modal_gyro ab_modal_gyro;
 /* C may be NULL (no discrete dampers). The matrices must outlive the solver. */
-ab_status ab_modal_gyro_create(ab_ctx *ctx, const ab_fem_matrix *M, const ab_fem_matrix *Ke, const ab_fem_matrix *Komega,
-                               const ab_fem_matrix *G, const ab_fem_matrix *C, const ab_modal_opts *opts,
-                               ab_modal_gyro **g);
+ab_status ab_modal_gyro_create(ab_ctx *ctx, const ab_fem_matrix *M, const ab_fem_matrix *Ke,
+                               const ab_fem_matrix *Komega, const ab_fem_matrix *G, const ab_fem_matrix *C,
+                               const ab_modal_opts *opts, ab_modal_gyro **g);
 void ab_modal_gyro_destroy(ab_modal_gyro **g);
 /* dp may be NULL (no structural damping besides C). res from ab_modal_result_create(n_dof, >= n_modes). */
 ab_status ab_modal_gyro_solve(ab_ctx *ctx, ab_modal_gyro *g, double H, double Omega, const ab_modal_damping *dp,
@@ -219,21 +226,21 @@ ab_status ab_modal_gyro_solve(ab_ctx *ctx, ab_modal_gyro *g, double H, double Om
  * export (issue 7). Matrices n x n column-major; station/point arrays row-major (point k, mode i at
  * [k * n + i]). */
 typedef struct ab_modal_reduced {
-  int n;               /* modes kept */
-  int n_st;            /* aero stations */
-  int n_lq;            /* load-recovery (mass) points */
-  double omega_ref;    /* rad/s, rotor speed of the modes and of the modal damping */
-  double H_ref;        /* stiffness factor of the modes */
-  double root_offset;  /* m, rotor centre to the clamp / hinge */
-  double radius;       /* m, tip */
+  int n;                           /* modes kept */
+  int n_st;                        /* aero stations */
+  int n_lq;                        /* load-recovery (mass) points */
+  double omega_ref;                /* rad/s, rotor speed of the modes and of the modal damping */
+  double H_ref;                    /* stiffness factor of the modes */
+  double root_offset;              /* m, rotor centre to the clamp / hinge */
+  double radius;                   /* m, tip */
   double *M, *Ke, *Komega, *G, *C; /* n x n */
-  double *freq;        /* n, rad/s natural frequencies of the kept modes at the reference condition */
-  double *st_r;        /* n_st station radii (m) */
+  double *freq;                    /* n, rad/s natural frequencies of the kept modes at the reference condition */
+  double *st_r;                    /* n_st station radii (m) */
   double *shape_w, *shape_v, *shape_phi, *slope_w, *slope_v; /* n_st x n: flap, lag (m), twist (rad), slopes (-) */
-  double *lq_r, *lq_dm;                   /* n_lq point radius (m) and mass (kg) */
-  double *lq_u, *lq_v, *lq_w;             /* n_lq x n: axial, lag, flap displacement (m) */
-  double tip_r;                            /* m, radius of the tip values below (= radius) */
-  double *tip_w, *tip_v, *tip_phi;         /* n: tip displacement of each mode */
+  double *lq_r, *lq_dm;                                      /* n_lq point radius (m) and mass (kg) */
+  double *lq_u, *lq_v, *lq_w;                                /* n_lq x n: axial, lag, flap displacement (m) */
+  double tip_r;                                              /* m, radius of the tip values below (= radius) */
+  double *tip_w, *tip_v, *tip_phi;                           /* n: tip displacement of each mode */
 } ab_modal_reduced;
 
 /* Allocate a reduced model with all arrays zeroed; fields n, n_st, n_lq set. */
@@ -257,7 +264,6 @@ void ab_modal_reduce_opts_default(ab_modal_reduce_opts *opts, const ab_input_mod
  * (at the damping block) for a Rayleigh pair that does not determine eta and lambda. */
 ab_status ab_modal_reduce(ab_ctx *ctx, const ab_beam *beam, const ab_modal_result *modes,
                           const ab_modal_reduce_opts *opts, int n_st, const double *st_r, ab_modal_reduced **red);
-
 
 #ifdef __cplusplus
 }

@@ -3,8 +3,14 @@
  * stiffness or a missing constraint): AB_E_SINGULAR, located at the section table.
  * SPDX-License-Identifier: GPL-2.0-or-later */
 #include <math.h>
+#include <stdio.h>
 
 #include "modal/ab_modal.h"
+
+static const char *kind_name(ab_beam_kind k) {
+  static const char *name[AB_BEAM_NKIND] = {"axial", "lag", "flap", "torsion"};
+  return (int)k >= 0 && (int)k < AB_BEAM_NKIND ? name[k] : "unknown";
+}
 
 ab_status ab_modal_zero_modes(ab_ctx *ctx, const ab_input_model *model, const ab_beam *beam, const ab_modal_result *res,
                               double H, double omega) {
@@ -17,13 +23,36 @@ ab_status ab_modal_zero_modes(ab_ctx *ctx, const ab_input_model *model, const ab
     double kii = H * ab_fem_matrix_get(Ke, i, i) + omega * omega * ab_fem_matrix_get(Kw, i, i);
     if (mii > 0) sref = fmax(sref, fabs(kii) / mii);
   }
+  { /* negative omega^2 beyond rounding: a static instability (divergence), not modes */
+    int nneg = 0, len = 0;
+    char list[256];
+    list[0] = '\0';
+    for (int k = 0; k < res->n; k++) {
+      if (!(res->omega2[k] < -10 * 2.220446049250313e-16 * sref)) continue;
+      if (nneg < 3 && len < (int)sizeof list)
+        len += snprintf(list + len, sizeof list - (size_t)len, "%smode %d (%s, %s) omega^2 = %.6g rad^2/s^2",
+                        nneg ? "; " : "", k + 1, res->label[k], kind_name(res->kind[k]), res->omega2[k]);
+      nneg++;
+    }
+    if (nneg > 0) {
+      st = AB_ERR(
+          ctx, AB_E_NUMERIC,
+          "static instability (divergence) at rotor speed %.6g rad/s (%.6g rpm), H = %g: K = H Ke + Omega^2 "
+          "Komega is not positive definite, %d negative eigenvalue%s among the %d modes computed: %s%s; spin softening "
+          "exceeds the "
+          "stiffness there, so these are not vibration modes: lower the rotor speed (rpm or rad/s?)",
+          omega, omega / AB_RPM, H, nneg, nneg > 1 ? "s" : "", res->n, list, nneg > 3 ? "; ..." : "");
+      goto cleanup;
+    }
+  }
   for (int k = 0; k < res->n; k++) {
     if (!(fabs(res->omega2[k]) <= 10 * 2.220446049250313e-16 * sref)) continue;
     if (model->root.type == AB_INPUT_ROOT_CLAMPED) {
-      st = AB_ERR_AT(ctx, AB_E_SINGULAR, model->sections.loc,
-                     "the stiffness is singular: mode %d (%s) has zero frequency although the root is clamped: look for a "
-                     "span with (near) zero EI_flap, EI_lag, GJ or EA in the section table, or a missing constraint",
-                     k + 1, res->label[k]);
+      st = AB_ERR_AT(
+          ctx, AB_E_SINGULAR, model->sections.loc,
+          "the stiffness is singular: mode %d (%s) has zero frequency although the root is clamped: look for a "
+          "span with (near) zero EI_flap, EI_lag, GJ or EA in the section table, or a missing constraint",
+          k + 1, res->label[k]);
       goto cleanup;
     }
     ab_warn_set(ctx, model->root.loc, "mode %d (%s) has zero frequency: a rigid-body mode of the unsprung hinge", k + 1,

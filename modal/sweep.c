@@ -11,12 +11,11 @@
  * in Omega^2 (quadratic in Omega^2 when >= 4 points) over the low-speed points, K = slope at Omega = 0.
  */
 #define _POSIX_C_SOURCE 200809L
+#include <cblas.h>
+#include <lapacke.h>
 #include <math.h>
 #include <string.h>
 #include <time.h>
-
-#include <cblas.h>
-#include <lapacke.h>
 
 #include "modal/ab_modal.h"
 #include "modal/modal_impl.h"
@@ -30,6 +29,50 @@ void ab_modal_sweep_opts_default(ab_modal_sweep_opts *o) {
   o->fast = 1;
   o->residual_tol = 1e-4;
   o->basis_max = 0;
+  o->static_check = 1;
+}
+
+/* Dominant kind of mode k of res (energy fractions). */
+static const char *dominant_kind_name(const ab_modal_result *res, int k) {
+  static const char *name[AB_BEAM_NKIND] = {"axial", "lag", "flap", "torsion"};
+  int best = 0;
+  for (int q = 1; q < AB_BEAM_NKIND; q++)
+    if (res->energy[(size_t)k * AB_BEAM_NKIND + q] > res->energy[(size_t)k * AB_BEAM_NKIND + best]) best = q;
+  return name[best];
+}
+
+/* Onset of a static instability between a stable point (Hp, Op) and an unstable one (Hi, Oi): bisection on the sign
+ * of the lowest eigenvalue of K(t) = H(t) Ke + W(t) Komega, H and W = Omega^2 linear in t (that eigenvalue is the
+ * minimum of linear functions of (H, W), so concave in t: exactly one zero in the bracket). Solves with s into res
+ * (their state is the failing sweep's to throw away); *t_out the bracket's midpoint once narrower than 1e-6. */
+static ab_status onset_bisect(ab_ctx *ctx, ab_modal_sym *s, ab_modal_result *res, double Hp, double Op, double Hi,
+                              double Oi, double s_ke, double s_kw, double *t_out) {
+  ab_status st = AB_OK;
+  double a = 0, b = 1;
+  for (int it = 0; it < 60 && b - a > 1e-6; it++) {
+    double t = 0.5 * (a + b), Ht = Hp + t * (Hi - Hp), W = Op * Op + t * (Oi * Oi - Op * Op), lmin;
+    AB_TRY(ab_modal_sym_solve(ctx, s, Ht, sqrt(W), res));
+    lmin = res->n > 0 ? res->omega2[0] : 0.0;
+    for (int k = 1; k < res->n; k++) lmin = fmin(lmin, res->omega2[k]);
+    if (lmin < -10 * 2.220446049250313e-16 * (Ht * s_ke + W * s_kw))
+      b = t;
+    else
+      a = t;
+  }
+  *t_out = 0.5 * (a + b);
+cleanup:
+  return st;
+}
+
+/* Diagonal scales max_i A_ii / M_ii (|A_ii| with absolute): the rounding level of a zero eigenvalue. */
+static double diag_scale(const ab_fem_matrix *A, const ab_fem_matrix *M) {
+  double s = 0;
+  if (!A) return 0;
+  for (int i = 0; i < ab_fem_matrix_n(M); i++) {
+    double mii = ab_fem_matrix_get(M, i, i);
+    if (mii > 0) s = fmax(s, fabs(ab_fem_matrix_get(A, i, i)) / mii);
+  }
+  return s;
 }
 
 /* ---- reduced basis (Rayleigh-Ritz on the span of solved modes and their derivatives) ---------------------
@@ -37,8 +80,8 @@ void ab_modal_sweep_opts_default(ab_modal_sweep_opts *o) {
  * (V^T M V = I); per-kind mass projections G_k = V^T M_kk V give the energy fractions of a Ritz vector
  * x = V y as y^T G_k y (the same split as ab_modal_classify).
  * Residual without n-sized work per point: the residual of a Ritz pair (lambda, x = V y) is
- * r = K x - lambda M x = Z c with Z = [Ke v_q, Komega v_q, M v_q]_q (n x 3p) and c_q = (H y_q, Omega^2 y_q, -lambda y_q);
- * Z = Q R is kept by appending columns (classical Gram-Schmidt, two passes: Giraud et al. 2005, "Rounding error
+ * r = K x - lambda M x = Z c with Z = [Ke v_q, Komega v_q, M v_q]_q (n x 3p) and c_q = (H y_q, Omega^2 y_q, -lambda
+ * y_q); Z = Q R is kept by appending columns (classical Gram-Schmidt, two passes: Giraud et al. 2005, "Rounding error
  * analysis of the classical Gram-Schmidt orthogonalization process"), so ||r|| = ||R c|| to rounding of ||Z|| ||c||,
  * the same accuracy as forming r in full. The denominators ||K x|| and ||M x|| only scale the residual, so they come
  * from the Gram matrices Gee = KeV^T KeV, Gew = KeV^T KwV, Gww = KwV^T KwV, Gmm = MV^T MV.
@@ -48,15 +91,15 @@ typedef struct rbasis {
   int n, p, pmax, nsolve;
   const ab_fem_matrix *M, *Ke, *Kw;
   const ab_beam_kind *kind;
-  double *V, *KeV, *KwV, *MV;     /* n x pmax */
-  double *Ker, *Kwr;              /* pmax x pmax (leading dimension pmax) */
-  double *G[AB_BEAM_NKIND];       /* pmax x pmax */
-  double *Gee, *Gew, *Gww, *Gmm;  /* pmax x pmax */
-  double *Q, *R;                  /* n x 3 pmax, 3 pmax x 3 pmax (upper triangular) */
-  double *Hq, *zn;                /* 3 pmax x 3 nsolve block projections, 3 nsolve column norms */
-  double *A, *Y, *w;              /* p x p matrix, p x nsolve eigenvectors, eigenvalues */
-  double *C, *T;                  /* 3 pmax x nsolve, pmax x nsolve */
-  double *D;                      /* n x nsolve: derivative directions (basis enrichment) */
+  double *V, *KeV, *KwV, *MV;    /* n x pmax */
+  double *Ker, *Kwr;             /* pmax x pmax (leading dimension pmax) */
+  double *G[AB_BEAM_NKIND];      /* pmax x pmax */
+  double *Gee, *Gew, *Gww, *Gmm; /* pmax x pmax */
+  double *Q, *R;                 /* n x 3 pmax, 3 pmax x 3 pmax (upper triangular) */
+  double *Hq, *zn;               /* 3 pmax x 3 nsolve block projections, 3 nsolve column norms */
+  double *A, *Y, *w;             /* p x p matrix, p x nsolve eigenvectors, eigenvalues */
+  double *C, *T;                 /* 3 pmax x nsolve, pmax x nsolve */
+  double *D;                     /* n x nsolve: derivative directions (basis enrichment) */
   double *work, *tmp, *tmp2;
   int *iwork, lwork, liwork;
 } rbasis;
@@ -91,13 +134,13 @@ static void rbasis_clear(rbasis *b) {
 
 /* Workspace written before it is read (every entry below the current basis size, every column before use):
  * plain malloc, so a sweep does not pay for clearing megabytes it never touches (calloc zeroes reused heap). */
-#define ALLOC_UNINIT(p, n)                                                                         \
-  do {                                                                                             \
-    (p) = ab_malloc(ctx, (size_t)(n) * sizeof *(p));                                               \
-    if (!(p)) {                                                                                    \
-      st = AB_E_NOMEM;                                                                             \
-      goto cleanup;                                                                                \
-    }                                                                                              \
+#define ALLOC_UNINIT(p, n)                           \
+  do {                                               \
+    (p) = ab_malloc(ctx, (size_t)(n) * sizeof *(p)); \
+    if (!(p)) {                                      \
+      st = AB_E_NOMEM;                               \
+      goto cleanup;                                  \
+    }                                                \
   } while (0)
 
 static ab_status rbasis_init(ab_ctx *ctx, rbasis *b, const ab_modal_sym *s, const ab_beam_kind *kind, int nsolve,
@@ -265,8 +308,7 @@ static void rbasis_add(rbasis *b, const double *X, int k) {
  * modes already in the basis, z_j differs from it only along the unresolved modes m, by the factor
  * (lambda_j - sigma)/(lambda_m - sigma), so the Ritz error near the point drops from first to (nearly) second
  * order in the step without a factorisation per mode. */
-static ab_status rbasis_enrich(ab_ctx *ctx, rbasis *b, ab_modal_sym *s, const double *X, int k, double dH,
-                               double dW) {
+static ab_status rbasis_enrich(ab_ctx *ctx, rbasis *b, ab_modal_sym *s, const double *X, int k, double dH, double dW) {
   ab_status st = AB_OK;
   int n = b->n;
   if (k > b->nsolve) k = b->nsolve;
@@ -293,7 +335,8 @@ static double rbasis_solve(rbasis *b, double H, double Omega, ab_modal_result *r
    * dstemr (index range) + dormtr 98 us, dsyevr / dsyevx with an index range (bisection + inverse iteration at
    * the accurate tolerance) 186 us; the lowest eigenvalue of a graded test matrix equally accurate in all. */
   for (int c = 0; c < p; c++)
-    for (int r = 0; r <= c; r++) b->Y[r + (size_t)c * p] = H * b->Ker[r + (size_t)c * P] + om2 * b->Kwr[r + (size_t)c * P];
+    for (int r = 0; r <= c; r++)
+      b->Y[r + (size_t)c * p] = H * b->Ker[r + (size_t)c * P] + om2 * b->Kwr[r + (size_t)c * P];
   info = LAPACKE_dsyevd_work(LAPACK_COL_MAJOR, 'V', 'U', p, b->Y, p, b->w, b->work, b->lwork, b->iwork, b->liwork);
   if (info != 0) return -1;
   /* residuals: ||R c_k|| with c_k = (H y, Omega^2 y, -lambda_k y) interleaved per basis vector */
@@ -426,6 +469,7 @@ ab_status ab_modal_sweep_run(ab_ctx *ctx, ab_modal_sym *sym, const ab_fem_matrix
   double t0 = now_seconds();
   rbasis rb = {0};
   int use_fast = 0, prev_coef = 0;
+  double s_ke = 0, s_kw = 0, lam_prev = 0;
 
   *out = NULL;
   if (opts)
@@ -478,6 +522,10 @@ ab_status ab_modal_sweep_run(ab_ctx *ctx, ab_modal_sym *sym, const ab_fem_matrix
     sw->n_full++;
   }
   sw->max_residual = 0;
+  if (o.static_check) {
+    s_ke = diag_scale(sym->Ke, M);
+    s_kw = diag_scale(sym->Komega, M);
+  }
 
   for (int i = 0; i < n_points; i++) {
     double Hi = H ? H[i] : 1.0, Oi = Omega ? Omega[i] : 0.0;
@@ -506,8 +554,47 @@ ab_status ab_modal_sweep_run(ab_ctx *ctx, ab_modal_sym *sym, const ab_fem_matrix
       AB_TRY(ab_modal_classify(ctx, res, M, dof_kind));
     }
     sw->max_residual = fmax(sw->max_residual, worst);
-    AB_CHECK(res->n >= nb, AB_E_NO_CONVERGENCE, "sweep point %d (Omega = %g rad/s, H = %g): only %d of %d modes found", i + 1,
-             Oi, Hi, res->n, nb);
+    if (o.static_check) { /* a negative omega^2 is a static instability, not a mode */
+      int kmin = 0;
+      double tol = 10 * 2.220446049250313e-16 * (Hi * s_ke + Oi * Oi * s_kw);
+      for (int k = 1; k < res->n; k++)
+        if (res->omega2[k] < res->omega2[kmin]) kmin = k;
+      if (res->n > 0 && res->omega2[kmin] < -tol) {
+        const char *what = dominant_kind_name(res, kmin);
+        double lam = res->omega2[kmin];
+        if (i == 0) {
+          AB_CHECK(0, AB_E_NUMERIC,
+                   "static instability (divergence) at the sweep's first point, rotor speed %.6g rad/s (%.6g rpm), "
+                   "H = %g: K = H Ke + Omega^2 Komega is not positive definite (lowest eigenvalue omega^2 = %.6g "
+                   "rad^2/s^2 < 0, type %s): there are no vibration modes there; start the sweep at a lower speed "
+                   "(or a stiffer H)",
+                   Oi, Oi / AB_RPM, Hi, lam, what);
+        } else {
+          double Hp = sw->H[i - 1], Op = sw->Omega[i - 1], t = 0;
+          AB_TRY(onset_bisect(ctx, sym, res, Hp, Op, Hi, Oi, s_ke, s_kw, &t));
+          if (Oi != Op) {
+            double Oc = sqrt(Op * Op + t * (Oi * Oi - Op * Op));
+            AB_CHECK(0, AB_E_NUMERIC,
+                     "static instability (divergence) from %.6g rad/s (%.6g rpm), H = %g: there the lowest eigenvalue "
+                     "of K = H Ke + Omega^2 Komega crosses zero (at the sweep's points %.6g and %.6g rpm: omega^2 = "
+                     "%.6g and %.6g rad^2/s^2, type %s), K is no longer positive definite (spin softening exceeds the "
+                     "stiffness) and there are no vibration modes beyond; end the sweep below that speed",
+                     Oc, Oc / AB_RPM, Hi, Op / AB_RPM, Oi / AB_RPM, lam_prev, lam, what);
+          } else {
+            double Hc = Hp + t * (Hi - Hp);
+            AB_CHECK(0, AB_E_NUMERIC,
+                     "static instability (divergence) below H = %.6g at rotor speed %.6g rad/s (%.6g rpm): there the "
+                     "lowest eigenvalue of K = H Ke + Omega^2 Komega crosses zero (at the sweep's points H = %g and "
+                     "%g: omega^2 = %.6g and %.6g rad^2/s^2, type %s), K is no longer positive definite and there "
+                     "are no vibration modes beyond; keep H above that value",
+                     Hc, Oi, Oi / AB_RPM, Hp, Hi, lam_prev, lam, what);
+          }
+        }
+      }
+      lam_prev = res->n > 0 ? res->omega2[kmin] : 0.0;
+    }
+    AB_CHECK(res->n >= nb, AB_E_NO_CONVERGENCE, "sweep point %d (Omega = %g rad/s, H = %g): only %d of %d modes found",
+             i + 1, Oi, Hi, res->n, nb);
     nj = res->n < nsolve ? res->n : nsolve;
     if (i == 0) {
       for (int b = 0; b < nb; b++) {
@@ -522,10 +609,13 @@ ab_status ab_modal_sweep_run(ab_ctx *ctx, ab_modal_sym *sym, const ab_fem_matrix
        * coefficients when that point was reduced too): no n-sized work. */
       if (rb_used) {
         if (!prev_coef)
-          cblas_dgemm(CblasColMajor, CblasTrans, CblasNoTrans, rb.p, nb, n, 1.0, rb.MV, n, prev, n, 0.0, prevc, rb.pmax);
-        cblas_dgemm(CblasColMajor, CblasTrans, CblasNoTrans, nb, nj, rb.p, 1.0, prevc, rb.pmax, rb.Y, rb.p, 0.0, dots, nb);
+          cblas_dgemm(CblasColMajor, CblasTrans, CblasNoTrans, rb.p, nb, n, 1.0, rb.MV, n, prev, n, 0.0, prevc,
+                      rb.pmax);
+        cblas_dgemm(CblasColMajor, CblasTrans, CblasNoTrans, nb, nj, rb.p, 1.0, prevc, rb.pmax, rb.Y, rb.p, 0.0, dots,
+                    nb);
       } else {
-        for (int j = 0; j < nj; j++) ab_fem_matrix_mult_transpose(M, 1.0, res->shape + (size_t)j * n, 0.0, MX + (size_t)j * n);
+        for (int j = 0; j < nj; j++)
+          ab_fem_matrix_mult_transpose(M, 1.0, res->shape + (size_t)j * n, 0.0, MX + (size_t)j * n);
         cblas_dgemm(CblasColMajor, CblasTrans, CblasNoTrans, nb, nj, n, 1.0, prev, n, MX, n, 0.0, dots, nb);
       }
       for (int q = 0; q < nb * nj; q++) macm[q] = dots[q] * dots[q];

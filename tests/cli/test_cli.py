@@ -337,5 +337,32 @@ for y in cases:
     check(p.returncode == 1 and p.stdout.strip() == "", "%s: exit 1 and no output (rc %d)" % (name, p.returncode))
     check(got == want, "%s: messages\n  got:      %s\n  expected: %s" % (name, got, want))
 
+# --- static instability (issue 15): negative omega^2 of K(Omega) = H Ke + Omega^2 Komega are a divergence, not modes.
+# BO-105's first axial mode (1327 rad/s at rest) is softened by -m Omega^2 u^2: K loses positive definiteness at
+# 1327.93 rad/s = 12680.8 rpm (the fan's bisection); modes at 12680 rpm still has 1A at 14.96 rad/s, at 12682 rpm not.
+rc, out, err = run("modes", ex("bo105.yaml"), "--rpm", "1e9")
+check(rc == 2 and out == "" and err == "aeroblade: error: static instability (divergence) at rotor speed 1.0472e+08 rad/s "
+      "(1e+09 rpm), H = 1: K = H Ke + Omega^2 Komega is not positive definite, 7 negative eigenvalues among the 7 modes "
+      "computed: mode 1 (1A, axial) omega^2 = -1.09662e+16 rad^2/s^2; mode 2 (2A, axial) omega^2 = -1.09662e+16 "
+      "rad^2/s^2; mode 3 (3A, axial) omega^2 = -1.09662e+16 rad^2/s^2; ...; spin softening exceeds the stiffness there, "
+      "so these are not vibration modes: lower the rotor speed (rpm or rad/s?)\n",
+      "modes --rpm 1e9: divergence, exit 2, no table (rc %d, stderr %s)" % (rc, err.strip()))
+rc, out, err = run("modes", ex("bo105.yaml"), "--rpm", "1e9", "--json")
+check(rc == 2 and out == "" and "static instability (divergence)" in err, "modes --rpm 1e9 --json: exit 2, no JSON")
+rc, out, err = run("modes", ex("bo105.yaml"), "--rpm", "12682", "--modes", "2")
+check(rc == 2 and out == "" and "1 negative eigenvalue among the 2 modes computed: mode 1 (1A, axial) omega^2 = -332.49 rad^2/s^2;" in err,
+      "modes just past the onset: exit 2 (stderr %s)" % err.strip())
+rc, out, err = run("modes", ex("bo105.yaml"), "--rpm", "12680", "--modes", "1", "--json")
+check(rc == 0 and abs(json.loads(out)["modes"][0]["omega"] - 14.9586) < 1e-3 if rc == 0 else False,
+      "modes just below the onset: 1A at 14.96 rad/s")
+rc, out, err = run("fan", ex("bo105.yaml"), "--rpm", "0:20000:3")
+check(rc == 2 and out == "" and err == "aeroblade: error: static instability (divergence) from 1327.93 rad/s (12680.8 rpm), "
+      "H = 1: there the lowest eigenvalue of K = H Ke + Omega^2 Komega crosses zero (at the sweep's points 10000 and "
+      "20000 rpm: omega^2 = 17534.4 and -2.62309e+06 rad^2/s^2, type axial), K is no longer positive definite (spin "
+      "softening exceeds the stiffness) and there are no vibration modes beyond; end the sweep below that speed\n",
+      "fan through the divergence: onset 12680.8 rpm, exit 2 (rc %d, stderr %s)" % (rc, err.strip()))
+rc, out, err = run("fan", ex("bo105.yaml"), "--rpm", "0:12000:5", "--json")
+check(rc == 0, "fan below the onset still exit 0 (stderr %s)" % err.strip())
+
 print("%d passed, %d failed" % (passed, failed))
 sys.exit(0 if failed == 0 and passed > 0 else 1)

@@ -324,6 +324,84 @@ static void test_sym_sweep(ab_ctx *ctx) {
   ab_ctx_clear(ctx);
 }
 
+/* Static instability in a sweep: Komega = -m I softens every eigenvalue to H lambda_j - Omega^2, so K loses
+ * positive definiteness exactly at Omega_c = sqrt(H lambda_1) (closed form). The sweep stops there with AB_E_NUMERIC
+ * and the onset (bisection to 1e-6 of the bracket in Omega^2: relative error <= 1e-6 here), and, H swept at a fixed
+ * speed, at H_c = Omega^2 / lambda_1; with static_check = 0 the negative omega^2 come back as omega < 0. */
+static void test_sweep_divergence(ab_ctx *ctx) {
+  const int n = 60, np = 7;
+  const double k = 9.0e4, m = 1.3;
+  ab_fem_matrix *Ke = NULL, *M = NULL, *Kw = NULL;
+  ab_fem_triplet *t = NULL;
+  ab_modal_sym *s = NULL;
+  ab_modal_sweep *sw = NULL;
+  ab_modal_sweep_opts so;
+  ab_modal_opts o;
+  ab_beam_kind kind[60];
+  double Om[7], Hs[7], lam1, Oc, got = 0;
+  const ab_err *e;
+  ab_status st;
+  build_chain(ctx, n, k, m, 1, &Ke, &M);
+  ab_fem_triplet_create(ctx, n, 0, &t);
+  for (int i = 0; i < n; i++) ab_fem_triplet_add(ctx, t, i, i, -m), kind[i] = AB_BEAM_KIND_FLAP;
+  ab_fem_matrix_from_triplet(ctx, t, &Kw);
+  ab_fem_triplet_destroy(&t);
+  lam1 = pow(omega_fixed_free(1, n, k, m), 2);
+  Oc = sqrt(lam1);
+  for (int i = 0; i < np; i++) Om[i] = 2.0 * Oc * i / (np - 1), Hs[i] = 1.0 - 0.15 * i;
+  ab_modal_opts_default(&o);
+  o.n_modes = 6;
+  ab_modal_sweep_opts_default(&so);
+  so.n_track = 3;
+  so.n_extra = 3;
+  AB_TEST_CHECK(so.static_check == 1, "static check on by default");
+  ab_modal_sym_create(ctx, M, Ke, Kw, &o, &s);
+  st = ab_modal_sweep_run(ctx, s, M, kind, np, NULL, Om, &so, &sw);
+  e = ab_ctx_error_count(ctx) > 0 ? ab_ctx_error_get(ctx, ab_ctx_error_count(ctx) - 1) : NULL;
+  AB_TEST_CHECK(
+      st == AB_E_NUMERIC && sw == NULL && e && sscanf(e->msg, "static instability (divergence) from %lg", &got) == 1 &&
+          last_error_has(ctx, " rad/s (") &&
+          last_error_has(ctx,
+                         " rpm), H = 1: there the lowest eigenvalue of K = H Ke + Omega^2 Komega crosses "
+                         "zero (at the sweep's points ") &&
+          last_error_has(ctx,
+                         "type flap), K is no longer positive definite (spin softening exceeds the "
+                         "stiffness) and there are no vibration modes beyond; end the sweep below that speed"),
+      "speed sweep through the divergence: AB_E_NUMERIC with its onset");
+  AB_TEST_REL(got, Oc, 2e-6, "onset Omega_c = sqrt(lambda_1)");
+  ab_ctx_clear(ctx);
+  /* H swept at Omega = 0.8 Omega_c: divergence below H_c = 0.64 */
+  for (int i = 0; i < np; i++) Om[i] = 0.8 * Oc;
+  st = ab_modal_sweep_run(ctx, s, M, kind, np, Hs, Om, &so, &sw);
+  e = ab_ctx_error_count(ctx) > 0 ? ab_ctx_error_get(ctx, ab_ctx_error_count(ctx) - 1) : NULL;
+  got = 0;
+  AB_TEST_CHECK(st == AB_E_NUMERIC && e && sscanf(e->msg, "static instability (divergence) below H = %lg", &got) == 1 &&
+                    last_error_has(ctx,
+                                   "K is no longer positive definite and there are no vibration modes beyond; keep "
+                                   "H above that value"),
+                "H sweep through the divergence: AB_E_NUMERIC");
+  AB_TEST_REL(got, 0.64, 2e-6, "onset H_c = Omega^2 / lambda_1");
+  ab_ctx_clear(ctx);
+  /* already unstable at the first point */
+  for (int i = 0; i < np; i++) Om[i] = Oc * (1.1 + 0.1 * i);
+  st = ab_modal_sweep_run(ctx, s, M, kind, np, NULL, Om, &so, &sw);
+  AB_TEST_CHECK(st == AB_E_NUMERIC &&
+                    last_error_has(ctx, "static instability (divergence) at the sweep's first point, rotor speed ") &&
+                    last_error_has(ctx, "start the sweep at a lower speed (or a stiffer H)"),
+                "sweep starting beyond the divergence refused");
+  ab_ctx_clear(ctx);
+  so.static_check = 0;
+  st = ab_modal_sweep_run(ctx, s, M, kind, np, NULL, Om, &so, &sw);
+  AB_TEST_CHECK(st == AB_OK && sw && sw->omega[0] < 0, "static_check = 0: omega < 0 returned (%g)",
+                sw ? sw->omega[0] : 0.0);
+  ab_modal_sweep_destroy(&sw);
+  ab_modal_sym_destroy(&s);
+  ab_fem_matrix_destroy(&Kw);
+  ab_fem_matrix_destroy(&Ke);
+  ab_fem_matrix_destroy(&M);
+  ab_ctx_clear(ctx);
+}
+
 /* Four decoupled fixed-free chains, one per DOF kind, stiffnesses chosen so that no two of the lowest
  * eigenvalues coincide: each mode lives in one chain, so its energy fraction is 1 there and the
  * labels follow from the sorted closed-form eigenvalues. */
@@ -880,6 +958,7 @@ int main(void) {
   test_free_free_chain(ctx);
   test_arpack_vs_dense(ctx);
   test_sym_sweep(ctx);
+  test_sweep_divergence(ctx);
   test_labels(ctx);
   test_degenerate(ctx);
   test_zero_cluster(ctx);
