@@ -173,6 +173,7 @@ int ab_cli_fan(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
   }
   if (ab_cli_struct_opts_parse(ctx, a, model, &so)) goto cleanup;
   r = ab_cli_opt_int(ctx, a, "modes", &n_modes);
+  so.modes_given = r > 0;
   if (r < 0) goto cleanup;
   if (n_modes < 1) {
     AB_ERR(ctx, AB_E_USAGE, "--modes must be >= 1, got %d", n_modes);

@@ -241,6 +241,7 @@ int ab_cli_modes(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
 
   AB_TRY(ab_beam_create(ctx, model, &so.beam, &beam));
   if (c->dump_dir) AB_TRY(ab_cli_dump_matrices(ctx, c, beam, ab_cli_out_path(c, c->dump_dir, buf, sizeof buf)));
+  if (r > 0) AB_TRY(ab_cli_check_modes(ctx, n_modes, beam)); /* asked for: refused beyond the DOFs, not clamped */
   if (n_modes > ab_beam_n_dof(beam)) n_modes = ab_beam_n_dof(beam);
   mo.n_modes = n_modes;
   AB_TRY(ab_modal_result_create(ctx, ab_beam_n_dof(beam), n_modes, &res));
@@ -260,6 +261,7 @@ int ab_cli_modes(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
   }
   AB_TRY(ab_modal_classify(ctx, res, ab_beam_M(beam), ab_beam_dof_kind(beam)));
   AB_TRY(ab_modal_zero_modes(ctx, model, beam, res, so.H, so.omega));
+  ab_cli_warn_unresolved(ctx, so.beam.n_elements > 0 ? AB_SRCLOC_NONE : model->mesh_loc, beam, res);
   if (shapes) {
     AB_TRY(write_shapes(ctx, beam, res, ab_cli_out_path(c, shapes, buf, sizeof buf)));
     ab_cli_wrote(c, buf);
@@ -281,10 +283,12 @@ int ab_cli_modes(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
     cJSON_AddNumberToObject(o, "rpm", so.omega / AB_RPM);
     cJSON_AddNumberToObject(o, "stiffness_factor", so.H);
     cJSON_AddBoolToObject(o, "coriolis", coriolis);
-    for (int k = 0; k < res->n; k++)
-      cJSON_AddItemToArray(
-          arr, ab_cli_mode_json(k + 1, res->label[k], res->kind[k], res->omega[k], res->zeta ? res->zeta[k] : 0.0,
-                                res->energy + (size_t)k * AB_BEAM_NKIND, so.omega, res->residual[k]));
+    for (int k = 0; k < res->n; k++) {
+      cJSON *mj = ab_cli_mode_json(k + 1, res->label[k], res->kind[k], res->omega[k], res->zeta ? res->zeta[k] : 0.0,
+                                   res->energy + (size_t)k * AB_BEAM_NKIND, so.omega, res->residual[k]);
+      cJSON_AddBoolToObject(mj, "resolved", ab_cli_mode_resolved(beam, res->kind[k], res->order[k]));
+      cJSON_AddItemToArray(arr, mj);
+    }
     cJSON_AddItemToObject(o, "modes", arr);
     if (shapes) cJSON_AddStringToObject(o, "shapes", ab_cli_out_path(c, shapes, buf, sizeof buf));
     if (plot) cJSON_AddStringToObject(o, "plot", ab_cli_out_path(c, plot, buf, sizeof buf));

@@ -24,6 +24,7 @@ int ab_cli_struct_opts_parse(ab_ctx *ctx, ab_cli_args *a, const ab_input_model *
   const char *el = NULL;
   int bad = 0;
   ab_beam_opts_default(&o->beam);
+  o->modes_given = 0;
   o->omega = m->rotor.omega;
   o->H = m->structure.stiffness_factor;
   have_rpm = ab_cli_opt_double(ctx, a, "rpm", &rpm);
@@ -186,6 +187,45 @@ void *ab_cli_mode_json(int n, const char *label, int kind, double omega, double 
   return o;
 }
 
+ab_status ab_cli_check_modes(ab_ctx *ctx, int n_modes, const ab_beam *b) {
+  int n = ab_beam_n_dof(b);
+  if (n_modes <= n) return AB_OK;
+  return AB_ERR(ctx, AB_E_USAGE,
+                "--modes %d is more than the model has: %d free DOFs (%d %s elements, after the root constraints) give "
+                "at most %d modes; give --modes %d or less, or refine the mesh (--elements)",
+                n_modes, n, ab_beam_n_elements(b), ab_beam_element_name(ab_beam_element_type(b)), n, n);
+}
+
+int ab_cli_resolved_max_order(const ab_beam *b, int kind) {
+  int ne = ab_beam_n_elements(b);
+  int linear =
+      ab_beam_element_type(b) == AB_BEAM_TIMOSHENKO && (kind == AB_BEAM_KIND_TORSION || kind == AB_BEAM_KIND_AXIAL);
+  return linear ? ne / 6 : ne / 2;
+}
+
+int ab_cli_mode_resolved(const ab_beam *b, int kind, int order) { return order <= ab_cli_resolved_max_order(b, kind); }
+
+void ab_cli_warn_unresolved(ab_ctx *ctx, ab_srcloc loc, const ab_beam *b, const ab_modal_result *res) {
+  char list[200];
+  int len = 0, nu = 0, cut = 0;
+  list[0] = '\0';
+  for (int k = 0; k < res->n; k++) {
+    if (ab_cli_mode_resolved(b, res->kind[k], res->order[k])) continue;
+    if (!cut && len < (int)sizeof list - 16)
+      len += snprintf(list + len, sizeof list - (size_t)len, "%s%s", nu ? ", " : "", res->label[k]);
+    else if (!cut)
+      cut = 1, len += snprintf(list + len, sizeof list - (size_t)len, ", ...");
+    nu++;
+  }
+  if (nu == 0) return;
+  ab_warn_set(ctx, loc,
+              "%d mode%s beyond what the mesh resolves (%s): on %d %s elements a mode is resolved up to order %d in "
+              "flap and lag, %d in torsion and axial (frequency error below about 0.4 %%; 1 %% at about 1.3 times "
+              "that order); refine the mesh (--elements) for them",
+              nu, nu > 1 ? "s" : "", list, ab_beam_n_elements(b), ab_beam_element_name(ab_beam_element_type(b)),
+              ab_cli_resolved_max_order(b, AB_BEAM_KIND_FLAP), ab_cli_resolved_max_order(b, AB_BEAM_KIND_TORSION));
+}
+
 ab_status ab_cli_sweep(ab_ctx *ctx, const ab_cli_common *c, const ab_input_model *m, const ab_cli_struct_opts *so,
                        int n_modes, int np, const double *H, const double *Omega, ab_beam **beam, ab_modal_sweep **sw,
                        ab_modal_sweep_opts *swo) {
@@ -197,6 +237,7 @@ ab_status ab_cli_sweep(ab_ctx *ctx, const ab_cli_common *c, const ab_input_model
   *beam = NULL;
   *sw = NULL;
   AB_TRY(ab_beam_create(ctx, m, &so->beam, beam));
+  if (so->modes_given) AB_TRY(ab_cli_check_modes(ctx, n_modes, *beam));
   if (c->dump_dir) AB_TRY(ab_cli_dump_matrices(ctx, c, *beam, ab_cli_out_path(c, c->dump_dir, buf, sizeof buf)));
   ab_modal_sweep_opts_default(swo);
   swo->n_track = n_modes < ab_beam_n_dof(*beam) ? n_modes : ab_beam_n_dof(*beam);

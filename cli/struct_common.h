@@ -12,6 +12,7 @@ typedef struct ab_cli_struct_opts {
   double omega;      /* rad/s: the model's rotor speed unless --rpm / --omega */
   double H;          /* the model's stiffness factor unless --H */
   ab_beam_opts beam; /* --element, --elements */
+  int modes_given;   /* set by the command when --modes was given (refused beyond the DOF count, not clamped) */
 } ab_cli_struct_opts;
 
 /* Parse --rpm/--omega, --H, --element, --elements. Returns the number of problems (recorded in ctx). */
@@ -34,6 +35,20 @@ void ab_cli_json_print_model(const ab_cli_common *c, const char *path, const ab_
 /* One mode as a cJSON object (spec/cli.md "modes" entry); energy has AB_BEAM_NKIND fractions; residual < 0 omitted. */
 void *ab_cli_mode_json(int n, const char *label, int kind, double omega, double zeta, const double *energy,
                        double Omega, double residual);
+
+/* --modes N given explicitly: N > the free DOF count of b is refused (AB_E_USAGE) naming the DOFs and the largest
+ * valid N (every free DOF gives one mode, a hinged blade's rigid modes included). */
+ab_status ab_cli_check_modes(ab_ctx *ctx, int n_modes, const ab_beam *b);
+/* Whether the mesh resolves mode `order` (1-based within its kind) of kind `kind`: order <= f n_elements with
+ * f = 1/2 for bending (flap, lag: cubic Hermite in both elements) and for flt's torsion and axial (quadratic), and
+ * f = 1/6 for the Timoshenko element's torsion and axial (linear): measured on BO-105 at 40 against 320 elements,
+ * the frequency error reaches 1 % at order 27 (0.67 n) in bending and flt torsion, at order 7 (0.17 n) in linear
+ * torsion and axial; the rule keeps resolved modes below about 0.4 % (docs/cli.md "Resolved modes"). */
+int ab_cli_mode_resolved(const ab_beam *b, int kind, int order);
+/* The largest resolved order of kind on b's mesh (the rule of ab_cli_mode_resolved). */
+int ab_cli_resolved_max_order(const ab_beam *b, int kind);
+/* One warning (ctx, at loc) listing the modes of res the mesh does not resolve; none when all are resolved. */
+void ab_cli_warn_unresolved(ab_ctx *ctx, ab_srcloc loc, const ab_beam *b, const ab_modal_result *res);
 
 /* Build the blade (writing its matrices with --dump-matrices) and run a MAC-tracked sweep over np points
  * (H[i], Omega[i]); either array may be NULL: then so->H or so->omega at every point. n_modes branches.

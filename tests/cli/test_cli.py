@@ -364,5 +364,31 @@ check(rc == 2 and out == "" and err == "aeroblade: error: static instability (di
 rc, out, err = run("fan", ex("bo105.yaml"), "--rpm", "0:12000:5", "--json")
 check(rc == 0, "fan below the onset still exit 0 (stderr %s)" % err.strip())
 
+# --- --modes beyond the DOFs refused (issue 15), modes beyond what the mesh resolves flagged ------------------
+msg240 = ("aeroblade: error: --modes %d is more than the model has: 240 free DOFs (40 timoshenko elements, after the root "
+          "constraints) give at most 240 modes; give --modes 240 or less, or refine the mesh (--elements)\n")
+rc, out, err = run("modes", ex("bo105.yaml"), "--modes", "500")
+check(rc == 1 and out == "" and err == msg240 % 500, "modes --modes 500 on 240 DOFs: exit 1 (rc %d, stderr %s)" % (rc, err.strip()))
+rc, out, err = run("fan", ex("bo105.yaml"), "--rpm", "0:400:3", "--modes", "241")
+check(rc == 1 and out == "" and err == msg240 % 241, "fan --modes 241: exit 1 (stderr %s)" % err.strip())
+rc, out, err = run("modes", ex("bo105.yaml"), "--modes", "240", "--json")
+check(rc == 0 and len(json.loads(out)["modes"]) == 240 if rc == 0 else False, "modes --modes 240 (= the DOFs) accepted")
+# rule (cli/struct_common.h): resolved up to order n/2 in bending, n/6 in the Timoshenko element's torsion and axial
+rc, out, err = run("modes", ex("bo105.yaml"), "--modes", "30", "--json")
+if rc == 0:
+    ms = json.loads(out)["modes"]
+    check(all(isinstance(m["resolved"], bool) for m in ms), "every mode has resolved")
+    check([m["label"] for m in ms if not m["resolved"]] == ["7T", "8T", "9T", "10T", "11T", "12T", "13T"],
+          "30 BO-105 modes on 40 elements: 7T..13T unresolved (%s)" % [m["label"] for m in ms if not m["resolved"]])
+check(err == "examples/bo105.yaml:35:3: warning: 7 modes beyond what the mesh resolves (7T, 8T, 9T, 10T, 11T, 12T, 13T): "
+      "on 40 timoshenko elements a mode is resolved up to order 20 in flap and lag, 6 in torsion and axial (frequency "
+      "error below about 0.4 %; 1 % at about 1.3 times that order); refine the mesh (--elements) for them\n".replace(
+          "examples/bo105.yaml", ex("bo105.yaml")), "unresolved-mode warning with the mesh's location (stderr %s)" % err.strip())
+rc, out, err = run("modes", ex("bo105.yaml"), "--modes", "30", "--elements", "80")
+check(rc == 0 and err == "", "30 modes on 80 elements: all resolved, no warning (stderr %s)" % err.strip())
+rc, out, err = run("modes", ex("bo105.yaml"), "--modes", "30", "--element", "flt", "--json")
+check(rc == 0 and all(m["resolved"] for m in json.loads(out)["modes"]) and err == "" if rc == 0 else False,
+      "flt (quadratic torsion): 30 modes on 40 elements resolved (stderr %s)" % err.strip())
+
 print("%d passed, %d failed" % (passed, failed))
 sys.exit(0 if failed == 0 and passed > 0 else 1)
