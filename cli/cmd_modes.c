@@ -374,6 +374,11 @@ cleanup:
   return st;
 }
 
+/* Plausible Lock numbers: articulated and hingeless rotors lie at about 3-15 (Johnson, Rotorcraft Aeromechanics,
+ * 2013, ch. 5); outside 1-20 a unit slip in the mass or chord column is likelier than a real blade. */
+#define AB_CLI_LOCK_MIN 1.0
+#define AB_CLI_LOCK_MAX 20.0
+
 /* ---- check ------------------------------------------------------------------------------------- */
 
 int ab_cli_check(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
@@ -402,6 +407,12 @@ int ab_cli_check(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
     double lock = 0, sigma = 0, a_lift = 0, c_ref = 0;
     int have_aero = 0;
     AB_TRY(lock_and_solidity(ctx, model, sum.flap_inertia, &lock, &sigma, &a_lift, &c_ref, &have_aero));
+    if (have_aero && !(lock >= AB_CLI_LOCK_MIN && lock <= AB_CLI_LOCK_MAX)) /* rotors: about 3-15 */
+      ab_warn_set(ctx, model->aero.loc,
+                  "Lock number gamma = rho a c R^4 / I_beta = %.4g is outside the usual %g-%g (density %.4g kg/m^3, "
+                  "lift slope %.4g 1/rad, chord %.4g m, R = %.4g m, flap inertia %.4g kg m^2): check the section "
+                  "table's mass [kg/m] and chord [m] units and operating.density",
+                  lock, AB_CLI_LOCK_MIN, AB_CLI_LOCK_MAX, model->operating.density, a_lift, c_ref, R, sum.flap_inertia);
     if (c->json) {
       cJSON *o = cJSON_CreateObject(), *w = cJSON_CreateArray();
       cJSON_AddStringToObject(o, "command", "check");

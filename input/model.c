@@ -26,11 +26,15 @@ typedef struct rd {
   ab_input_model *m;
   ab_input_opts opts;
   int radius_ok, offset_ok, type_ok, aero_linear;
+  int speed_unit;   /* rotor speed given as 1: speed_rpm, 2: speed (rad/s); 0: not read */
+  double speed_num; /* that number as written */
   /* keys suggested for unknown ones ("did you mean"), as "path/name": a missing-key message for them
    * would say the same thing twice */
   char suggested[16][96];
   int n_suggested;
 } rd;
+
+static void speed_plausibility(rd *r);
 
 /* One known key of a mapping and what the document holds for it. */
 typedef struct kv {
@@ -386,10 +390,12 @@ static void parse_rotor(rd *r, const kv *top) {
   if (s[RPM].key && s[SPEED].key) {
     not_both(r, &s[RPM], &s[SPEED], "rotor", "[rpm]", "[rad/s]");
   } else if (s[RPM].key) {
-    if (get_num(r, &s[RPM], "rotor", "rpm", NUM_GE0, &x) == 1) m->rotor.omega = x * AB_RPM;
+    if (get_num(r, &s[RPM], "rotor", "rpm", NUM_GE0, &x) == 1)
+      m->rotor.omega = x * AB_RPM, r->speed_unit = 1, r->speed_num = x;
     m->rotor.omega_loc = val_loc(r, &s[RPM]);
   } else if (s[SPEED].key) {
-    if (get_num(r, &s[SPEED], "rotor", "rad/s", NUM_GE0, &x) == 1) m->rotor.omega = x;
+    if (get_num(r, &s[SPEED], "rotor", "rad/s", NUM_GE0, &x) == 1)
+      m->rotor.omega = x, r->speed_unit = 2, r->speed_num = x;
     m->rotor.omega_loc = val_loc(r, &s[SPEED]);
   } else {
     ab_input_diag_add(&r->d, where, "missing rotor speed in rotor, expected speed_rpm [rpm] or speed [rad/s]");
@@ -1112,8 +1118,43 @@ static ab_status parse_model(rd *r, struct fy_node *root) {
   if (s[OPERATING].key) parse_operating(r, &s[OPERATING]);
   if (s[SIMULATION].key) parse_simulation(r, &s[SIMULATION]);
   if (sections.key) AB_TRY(parse_sections(r, &sections)); /* last: needs the span and aero.airfoils */
+  if (r->d.n_err == 0) speed_plausibility(r);
 cleanup:
   return st;
+}
+
+/* Plausibility of the rotor speed (warnings, on a model read without errors; docs/input-format.md "Plausibility"):
+ * hover tip Mach M = Omega R / sound_speed. M > 1: supersonic tips; M < 0.1 (below ~34 m/s) at a non-zero speed is
+ * flagged only when the number read in the other unit gives 0.3 <= M <= 1 (a helicopter-like tip speed). Either
+ * way, when the number read in the other unit (rpm for `speed`, rad/s for `speed_rpm`) gives 0.05 <= M <= 1, the
+ * warning suggests that key: `speed: 424` for a 4.912 m rotor is 2083 m/s, `speed_rpm: 424` 218 m/s. */
+#define AB_INPUT_MACH_LOW 0.1
+static void speed_plausibility(rd *r) {
+  const ab_input_model *m = r->m;
+  const double R = m->rotor.radius, a = m->operating.sound_speed, V = m->rotor.omega * R, M = V / a;
+  double Vo, Mo;
+  const char *key, *other, *unit, *ounit;
+  char hint[160] = "";
+  if (r->speed_unit == 0 || !(m->rotor.omega > 0) || !(R > 0) || !(a > 0)) return;
+  key = r->speed_unit == 1 ? "speed_rpm" : "speed";
+  unit = r->speed_unit == 1 ? "rpm" : "rad/s";
+  other = r->speed_unit == 1 ? "speed" : "speed_rpm";
+  ounit = r->speed_unit == 1 ? "rad/s" : "rpm";
+  Vo = r->speed_unit == 1 ? r->speed_num * R : r->speed_num * AB_RPM * R; /* the number in the other unit */
+  Mo = Vo / a;
+  if (Mo >= 0.05 && Mo <= 1.0)
+    snprintf(hint, sizeof hint, ": did you mean %s: %.6g (%s; tip speed %.4g m/s, Mach %.3g)?", other, r->speed_num,
+             ounit, Vo, Mo);
+  if (M > 1.0) {
+    ab_warn_set(r->ctx, m->rotor.omega_loc,
+                "rotor %s %.6g [%s] gives a tip speed Omega R = %.4g m/s, tip Mach number %.3g at sound speed %.4g "
+                "m/s (supersonic tips)%s",
+                key, r->speed_num, unit, V, M, a, hint[0] ? hint : ": check the rotor speed and radius");
+  } else if (M < AB_INPUT_MACH_LOW && Mo >= 0.3 && Mo <= 1.0) {
+    ab_warn_set(r->ctx, m->rotor.omega_loc,
+                "rotor %s %.6g [%s] gives a tip speed Omega R = %.4g m/s, tip Mach number %.3g, unusually slow%s", key,
+                r->speed_num, unit, V, M, hint);
+  }
 }
 
 /* ---------------------------------------------------------------------------------------------
@@ -1227,9 +1268,11 @@ static int text_ok(rd *r, const char *text, size_t len) {
         }
         break;
       }
-      if (j < len && u[j] == '?' && (j + 1 == len || u[j + 1] == ' ' || u[j + 1] == '\t' || u[j + 1] == '\n' || u[j + 1] == '\r')) {
-        ab_input_diag_add(&r->d, (ab_srcloc){r->file, line, (int)(j - line_start) + 1},
-                          "explicit mapping keys (\"? key\") are not supported in a model file, expected \"key: value\"");
+      if (j < len && u[j] == '?' &&
+          (j + 1 == len || u[j + 1] == ' ' || u[j + 1] == '\t' || u[j + 1] == '\n' || u[j + 1] == '\r')) {
+        ab_input_diag_add(
+            &r->d, (ab_srcloc){r->file, line, (int)(j - line_start) + 1},
+            "explicit mapping keys (\"? key\") are not supported in a model file, expected \"key: value\"");
         return 0;
       }
     }

@@ -390,5 +390,39 @@ rc, out, err = run("modes", ex("bo105.yaml"), "--modes", "30", "--element", "flt
 check(rc == 0 and all(m["resolved"] for m in json.loads(out)["modes"]) and err == "" if rc == 0 else False,
       "flt (quadratic torsion): 30 modes on 40 elements resolved (stderr %s)" % err.strip())
 
+# --- plausibility warnings (issue 15): tip Mach, unit slips of the rotor speed, Lock number ----------------------
+import shutil
+for f in ("bo105_sections.csv", "naca0012.c81"):
+    shutil.copy(ex(f), os.path.join(A.work, f))
+bo_text = open(ex("bo105.yaml")).read()
+def bo_variant(name, old, new):
+    assert old in bo_text
+    p = os.path.join(A.work, name)
+    open(p, "w").write(bo_text.replace(old, new))
+    return p
+p424 = bo_variant("bo105_speed424.yaml", "  speed: 44.4", "  speed: 424")
+w424 = ("%s:29:10: warning: rotor speed 424 [rad/s] gives a tip speed Omega R = 2083 m/s, tip Mach number 6.12 at sound "
+        "speed 340.3 m/s (supersonic tips): did you mean speed_rpm: 424 (rpm; tip speed 218.1 m/s, Mach 0.641)?" % p424)
+rc, out, err = run("check", p424)
+check(rc == 0 and err == w424 + "\n", "check: speed 424 rad/s on a 4.912 m rotor names speed_rpm (stderr %s)" % err.strip())
+rc, out, err = run("check", p424, "--json")
+check(rc == 0 and json.loads(out)["warnings"] == [w424.split(": warning: ", 1)[1]] if rc == 0 else False,
+      "check --json lists the speed warning under warnings")
+rc, out, err = run("modes", p424, "--modes", "2", "--json")
+check(w424 in err, "modes on the same model prints the warning too (stderr %s)" % err.strip())
+prpm = bo_variant("bo105_rpm44.yaml", "  speed: 44.4", "  speed_rpm: 44.4")
+rc, out, err = run("check", prpm)
+check(rc == 0 and err == "%s:29:14: warning: rotor speed_rpm 44.4 [rpm] gives a tip speed Omega R = 22.84 m/s, tip Mach "
+      "number 0.0671, unusually slow: did you mean speed: 44.4 (rad/s; tip speed 218.1 m/s, Mach 0.641)?\n" % prpm,
+      "check: speed_rpm 44.4 names speed (stderr %s)" % err.strip())
+prho = bo_variant("bo105_rho.yaml", "  density: 1.225", "  density: 12.25")
+rc, out, err = run("check", prho)
+check(rc == 0 and err == "%s:39:1: warning: Lock number gamma = rho a c R^4 / I_beta = 50.8 is outside the usual 1-20 "
+      "(density 12.25 kg/m^3, lift slope 6.045 1/rad, chord 0.27 m, R = 4.912 m, flap inertia 229.1 kg m^2): check the "
+      "section table's mass [kg/m] and chord [m] units and operating.density\n" % prho,
+      "check: Lock number 50.8 flagged (stderr %s)" % err.strip())
+rc, out, err = run("check", ex("bo105.yaml"))
+check(rc == 0 and err == "", "check bo105 (tip Mach 0.641, Lock 5.08): no warning (stderr %s)" % err.strip())
+
 print("%d passed, %d failed" % (passed, failed))
 sys.exit(0 if failed == 0 and passed > 0 else 1)
