@@ -250,6 +250,7 @@ int ab_cli_modes(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
   if (coriolis || damped || ab_beam_C(beam) || so.omega != 0.0)
     AB_TRY(ab_modal_structural_check(ctx, model, beam, &mo, so.H));
   if (coriolis || damped || ab_beam_C(beam)) {
+    AB_TRY(ab_modal_static_check(ctx, beam, &mo, so.H, so.omega)); /* a divergence is not a gyroscopic mode */
     AB_TRY(ab_modal_gyro_create(ctx, ab_beam_M(beam), ab_beam_Ke(beam), ab_beam_Komega(beam), ab_beam_G(beam),
                                 ab_beam_C(beam), &mo, &gyro));
     if (shapes) AB_TRY(ab_modal_result_complex(ctx, res)); /* complex shapes: real and imaginary columns */

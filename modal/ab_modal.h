@@ -113,6 +113,10 @@ ab_status ab_modal_zero_modes(ab_ctx *ctx, const ab_input_model *model, const ab
 /* A clamped blade's structural stiffness H Ke checked at rest (an undamped solve of mo->n_modes modes at Omega = 0,
  * then ab_modal_zero_modes): call before any solve that is not itself that one (rotating, gyroscopic, sweeps,
  * reduction), since rotation hides a zero-stiffness span or turns it into spurious roots. AB_OK for other roots. */
+/* K(Omega) = H Ke + Omega^2 Komega checked at the rotor speed omega [rad/s] (an undamped solve of mo->n_modes modes in
+ * a scratch context): a negative omega^2 is AB_E_NUMERIC with ab_modal_zero_modes' static-instability message. For
+ * solves that do not give omega^2 themselves (gyroscopic, damped); AB_OK at omega = 0 or when that solve fails. */
+ab_status ab_modal_static_check(ab_ctx *ctx, const ab_beam *beam, const ab_modal_opts *mo, double H, double omega);
 ab_status ab_modal_structural_check(ab_ctx *ctx, const ab_input_model *model, const ab_beam *beam,
                                     const ab_modal_opts *mo, double H);
 

@@ -12,6 +12,27 @@ static const char *kind_name(ab_beam_kind k) {
   return (int)k >= 0 && (int)k < AB_BEAM_NKIND ? name[k] : "unknown";
 }
 
+/* Negative omega^2 beyond rounding (below -10 eps sref): a static instability (divergence), not modes. */
+static ab_status negative_modes(ab_ctx *ctx, const ab_modal_result *res, double H, double omega, double sref) {
+  int nneg = 0, len = 0;
+  char list[256];
+  list[0] = '\0';
+  for (int k = 0; k < res->n; k++) {
+    if (!(res->omega2[k] < -10 * 2.220446049250313e-16 * sref)) continue;
+    if (nneg < 3 && len < (int)sizeof list)
+      len += snprintf(list + len, sizeof list - (size_t)len, "%smode %d (%s, %s) omega^2 = %.6g rad^2/s^2",
+                      nneg ? "; " : "", k + 1, res->label[k], kind_name(res->kind[k]), res->omega2[k]);
+    nneg++;
+  }
+  if (nneg == 0) return AB_OK;
+  return AB_ERR(ctx, AB_E_NUMERIC,
+                "static instability (divergence) at rotor speed %.6g rad/s (%.6g rpm), H = %g: K = H Ke + Omega^2 "
+                "Komega is not positive definite, %d negative eigenvalue%s among the %d modes computed: %s%s; spin "
+                "softening exceeds the stiffness there, so these are not vibration modes: lower the rotor speed (rpm "
+                "or rad/s?)",
+                omega, omega / AB_RPM, H, nneg, nneg > 1 ? "s" : "", res->n, list, nneg > 3 ? "; ..." : "");
+}
+
 ab_status ab_modal_zero_modes(ab_ctx *ctx, const ab_input_model *model, const ab_beam *beam, const ab_modal_result *res,
                               double H, double omega) {
   ab_status st = AB_OK;
@@ -23,28 +44,7 @@ ab_status ab_modal_zero_modes(ab_ctx *ctx, const ab_input_model *model, const ab
     double kii = H * ab_fem_matrix_get(Ke, i, i) + omega * omega * ab_fem_matrix_get(Kw, i, i);
     if (mii > 0) sref = fmax(sref, fabs(kii) / mii);
   }
-  { /* negative omega^2 beyond rounding: a static instability (divergence), not modes */
-    int nneg = 0, len = 0;
-    char list[256];
-    list[0] = '\0';
-    for (int k = 0; k < res->n; k++) {
-      if (!(res->omega2[k] < -10 * 2.220446049250313e-16 * sref)) continue;
-      if (nneg < 3 && len < (int)sizeof list)
-        len += snprintf(list + len, sizeof list - (size_t)len, "%smode %d (%s, %s) omega^2 = %.6g rad^2/s^2",
-                        nneg ? "; " : "", k + 1, res->label[k], kind_name(res->kind[k]), res->omega2[k]);
-      nneg++;
-    }
-    if (nneg > 0) {
-      st = AB_ERR(
-          ctx, AB_E_NUMERIC,
-          "static instability (divergence) at rotor speed %.6g rad/s (%.6g rpm), H = %g: K = H Ke + Omega^2 "
-          "Komega is not positive definite, %d negative eigenvalue%s among the %d modes computed: %s%s; spin softening "
-          "exceeds the "
-          "stiffness there, so these are not vibration modes: lower the rotor speed (rpm or rad/s?)",
-          omega, omega / AB_RPM, H, nneg, nneg > 1 ? "s" : "", res->n, list, nneg > 3 ? "; ..." : "");
-      goto cleanup;
-    }
-  }
+  AB_TRY(negative_modes(ctx, res, H, omega, sref));
   for (int k = 0; k < res->n; k++) {
     if (!(fabs(res->omega2[k]) <= 10 * 2.220446049250313e-16 * sref)) continue;
     if (model->root.type == AB_INPUT_ROOT_CLAMPED) {
@@ -81,6 +81,35 @@ ab_status ab_modal_structural_check(ab_ctx *ctx, const ab_input_model *model, co
   if (ab_modal_sym_solve(scratch, sym, H, 0.0, res) != AB_OK) goto cleanup;
   if (ab_modal_classify(scratch, res, ab_beam_M(beam), ab_beam_dof_kind(beam)) != AB_OK) goto cleanup;
   st = ab_modal_zero_modes(ctx, model, beam, res, H, 0.0);
+cleanup:
+  ab_modal_result_destroy(&res);
+  ab_modal_sym_destroy(&sym);
+  ab_ctx_destroy(&scratch);
+  return st;
+}
+
+/* K(Omega) = H Ke + Omega^2 Komega positive definite at the rotor speed: the undamped problem solved there (scratch
+ * context; mo->n_modes modes) and its negative omega^2 refused as ab_modal_zero_modes does. For the gyroscopic and
+ * damped solves, which would otherwise show a divergence as zero-frequency roots with damping -1. */
+ab_status ab_modal_static_check(ab_ctx *ctx, const ab_beam *beam, const ab_modal_opts *mo, double H, double omega) {
+  ab_status st = AB_OK;
+  ab_ctx *scratch = NULL;
+  ab_modal_sym *sym = NULL;
+  ab_modal_result *res = NULL;
+  double sref = 0;
+  const ab_fem_matrix *Ke = ab_beam_Ke(beam), *Kw = ab_beam_Komega(beam), *Mm = ab_beam_M(beam);
+  if (omega == 0.0) return AB_OK;
+  if (ab_ctx_create(&scratch) != AB_OK) goto cleanup;
+  if (ab_modal_result_create(scratch, ab_beam_n_dof(beam), mo->n_modes, &res) != AB_OK) goto cleanup;
+  if (ab_modal_sym_create(scratch, Mm, Ke, Kw, mo, &sym) != AB_OK) goto cleanup;
+  if (ab_modal_sym_solve(scratch, sym, H, omega, res) != AB_OK) goto cleanup;
+  if (ab_modal_classify(scratch, res, Mm, ab_beam_dof_kind(beam)) != AB_OK) goto cleanup;
+  for (int i = 0; i < ab_beam_n_dof(beam); i++) {
+    double mii = ab_fem_matrix_get(Mm, i, i);
+    double kii = H * ab_fem_matrix_get(Ke, i, i) + omega * omega * ab_fem_matrix_get(Kw, i, i);
+    if (mii > 0) sref = fmax(sref, fabs(kii) / mii);
+  }
+  st = negative_modes(ctx, res, H, omega, sref);
 cleanup:
   ab_modal_result_destroy(&res);
   ab_modal_sym_destroy(&sym);

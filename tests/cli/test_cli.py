@@ -349,6 +349,13 @@ check(rc == 2 and out == "" and err == "aeroblade: error: static instability (di
       "modes --rpm 1e9: divergence, exit 2, no table (rc %d, stderr %s)" % (rc, err.strip()))
 rc, out, err = run("modes", ex("bo105.yaml"), "--rpm", "1e9", "--json")
 check(rc == 2 and out == "" and "static instability (divergence)" in err, "modes --rpm 1e9 --json: exit 2, no JSON")
+rc, out, err = run("modes", ex("bo105.yaml"), "--rpm", "1e9", "--coriolis", "--modes", "3")
+check(rc == 2 and out == "" and err == "aeroblade: error: static instability (divergence) at rotor speed 1.0472e+08 rad/s "
+      "(1e+09 rpm), H = 1: K = H Ke + Omega^2 Komega is not positive definite, 3 negative eigenvalues among the 3 modes "
+      "computed: mode 1 (1A, axial) omega^2 = -1.09662e+16 rad^2/s^2; mode 2 (2A, axial) omega^2 = -1.09662e+16 "
+      "rad^2/s^2; mode 3 (3A, axial) omega^2 = -1.09662e+16 rad^2/s^2; spin softening exceeds the stiffness there, so "
+      "these are not vibration modes: lower the rotor speed (rpm or rad/s?)\n",
+      "modes --coriolis --rpm 1e9: the same divergence, not roots with damping -1 (stderr %s)" % err.strip())
 rc, out, err = run("modes", ex("bo105.yaml"), "--rpm", "12682", "--modes", "2")
 check(rc == 2 and out == "" and "1 negative eigenvalue among the 2 modes computed: mode 1 (1A, axial) omega^2 = -332.49 rad^2/s^2;" in err,
       "modes just past the onset: exit 2 (stderr %s)" % err.strip())
