@@ -188,6 +188,8 @@ int ab_cli_fan(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
   AB_TRY(ab_cli_check_torsion_inertia(ctx, model));
 
   AB_TRY(ab_cli_sweep(ctx, c, model, &so, n_modes, np, NULL, Om, &beam, &sw, &swo));
+  ab_cli_warn_unresolved(ctx, so.beam.n_elements > 0 ? AB_SRCLOC_NONE : model->mesh_loc, beam, sw->n_branches,
+                         (const char(*)[8])sw->label, sw->kind, NULL);
   if (sw->n_weak > 0)
     ab_warn_set(ctx, AB_SRCLOC_NONE,
                 "branch tracking: %d steps with MAC below %.2f; refine the sweep (more points) near strong veerings",
@@ -224,9 +226,11 @@ int ab_cli_fan(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
       cJSON_AddNumberToObject(p, "rpm", sw->Omega[i] / AB_RPM);
       for (int k = 0; k < no; k++) {
         int b = order[k];
-        cJSON_AddItemToArray(ms, ab_cli_mode_json(k + 1, sw->label[b], sw->kind[b], sw->omega[(size_t)i * nb + b],
-                                                  sw->zeta[(size_t)i * nb + b],
-                                                  sw->energy + ((size_t)i * nb + b) * AB_BEAM_NKIND, sw->Omega[i], -1));
+        cJSON *mj = ab_cli_mode_json(k + 1, sw->label[b], sw->kind[b], sw->omega[(size_t)i * nb + b],
+                                     sw->zeta[(size_t)i * nb + b], sw->energy + ((size_t)i * nb + b) * AB_BEAM_NKIND,
+                                     sw->Omega[i], -1);
+        cJSON_AddBoolToObject(mj, "resolved", ab_cli_mode_resolved(beam, sw->kind[b], atoi(sw->label[b])));
+        cJSON_AddItemToArray(ms, mj);
       }
       cJSON_AddItemToObject(p, "modes", ms);
       cJSON_AddItemToArray(pts, p);
@@ -243,6 +247,7 @@ int ab_cli_fan(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
       }
       cJSON_AddStringToObject(br, "label", sw->label[b]);
       cJSON_AddStringToObject(br, "type", ab_cli_kind_name(sw->kind[b]));
+      cJSON_AddBoolToObject(br, "resolved", ab_cli_mode_resolved(beam, sw->kind[b], atoi(sw->label[b])));
       cJSON_AddItemToObject(br, "rotor_speed", rs);
       cJSON_AddItemToObject(br, "freq_hz", fh);
       cJSON_AddItemToObject(br, "per_rev", pr);

@@ -196,6 +196,8 @@ int ab_cli_hstudy(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
   AB_TRY(ab_cli_check_torsion_inertia(ctx, model));
 
   AB_TRY(ab_cli_sweep(ctx, c, model, &so, n_modes, nH, H, NULL, &beam, &sw, &swo));
+  ab_cli_warn_unresolved(ctx, so.beam.n_elements > 0 ? AB_SRCLOC_NONE : model->mesh_loc, beam, sw->n_branches,
+                         (const char(*)[8])sw->label, sw->kind, NULL);
   if (plot) {
     AB_TRY(hstudy_plot(ctx, sw, ab_cli_out_path(c, plot, buf, sizeof buf),
                        model->name && model->name[0] ? model->name : path, so.omega));
@@ -245,10 +247,13 @@ int ab_cli_hstudy(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
     for (int i = 0; i < nH; i++) {
       cJSON *cs = cJSON_CreateObject(), *ms = cJSON_CreateArray();
       cJSON_AddNumberToObject(cs, "H", H[i]);
-      for (int b = 0; b < nb; b++)
-        cJSON_AddItemToArray(ms, ab_cli_mode_json(b + 1, sw->label[b], sw->kind[b], sw->omega[(size_t)i * nb + b],
-                                                  sw->zeta[(size_t)i * nb + b],
-                                                  sw->energy + ((size_t)i * nb + b) * AB_BEAM_NKIND, so.omega, -1));
+      for (int b = 0; b < nb; b++) {
+        cJSON *mj = ab_cli_mode_json(b + 1, sw->label[b], sw->kind[b], sw->omega[(size_t)i * nb + b],
+                                     sw->zeta[(size_t)i * nb + b], sw->energy + ((size_t)i * nb + b) * AB_BEAM_NKIND,
+                                     so.omega, -1);
+        cJSON_AddBoolToObject(mj, "resolved", ab_cli_mode_resolved(beam, sw->kind[b], atoi(sw->label[b])));
+        cJSON_AddItemToArray(ms, mj);
+      }
       cJSON_AddItemToObject(cs, "modes", ms);
       if (response) {
         cJSON *ro = cJSON_CreateObject();

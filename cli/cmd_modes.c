@@ -262,7 +262,8 @@ int ab_cli_modes(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
   }
   AB_TRY(ab_modal_classify(ctx, res, ab_beam_M(beam), ab_beam_dof_kind(beam)));
   AB_TRY(ab_modal_zero_modes(ctx, model, beam, res, so.H, so.omega));
-  ab_cli_warn_unresolved(ctx, so.beam.n_elements > 0 ? AB_SRCLOC_NONE : model->mesh_loc, beam, res);
+  ab_cli_warn_unresolved(ctx, so.beam.n_elements > 0 ? AB_SRCLOC_NONE : model->mesh_loc, beam, res->n,
+                         (const char(*)[8])res->label, res->kind, res->order);
   if (shapes) {
     AB_TRY(write_shapes(ctx, beam, res, ab_cli_out_path(c, shapes, buf, sizeof buf)));
     ab_cli_wrote(c, buf);

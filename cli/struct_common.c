@@ -6,6 +6,7 @@
 #include <cjson/cJSON.h>
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "beam/ab_beam.h"
@@ -205,14 +206,15 @@ int ab_cli_resolved_max_order(const ab_beam *b, int kind) {
 
 int ab_cli_mode_resolved(const ab_beam *b, int kind, int order) { return order <= ab_cli_resolved_max_order(b, kind); }
 
-void ab_cli_warn_unresolved(ab_ctx *ctx, ab_srcloc loc, const ab_beam *b, const ab_modal_result *res) {
+void ab_cli_warn_unresolved(ab_ctx *ctx, ab_srcloc loc, const ab_beam *b, int n, const char (*label)[8],
+                            const ab_beam_kind *kind, const int *order) {
   char list[200];
   int len = 0, nu = 0, cut = 0;
   list[0] = '\0';
-  for (int k = 0; k < res->n; k++) {
-    if (ab_cli_mode_resolved(b, res->kind[k], res->order[k])) continue;
+  for (int k = 0; k < n; k++) {
+    if (ab_cli_mode_resolved(b, kind[k], order ? order[k] : atoi(label[k]))) continue;
     if (!cut && len < (int)sizeof list - 16)
-      len += snprintf(list + len, sizeof list - (size_t)len, "%s%s", nu ? ", " : "", res->label[k]);
+      len += snprintf(list + len, sizeof list - (size_t)len, "%s%s", nu ? ", " : "", label[k]);
     else if (!cut)
       cut = 1, len += snprintf(list + len, sizeof list - (size_t)len, ", ...");
     nu++;

@@ -47,8 +47,10 @@ ab_status ab_cli_check_modes(ab_ctx *ctx, int n_modes, const ab_beam *b);
 int ab_cli_mode_resolved(const ab_beam *b, int kind, int order);
 /* The largest resolved order of kind on b's mesh (the rule of ab_cli_mode_resolved). */
 int ab_cli_resolved_max_order(const ab_beam *b, int kind);
-/* One warning (ctx, at loc) listing the modes of res the mesh does not resolve; none when all are resolved. */
-void ab_cli_warn_unresolved(ab_ctx *ctx, ab_srcloc loc, const ab_beam *b, const ab_modal_result *res);
+/* One warning (ctx, at loc) listing the n modes (label, kind, order; order NULL: read from the label's number, as
+ * for sweep branches) the mesh does not resolve; none when all are resolved. */
+void ab_cli_warn_unresolved(ab_ctx *ctx, ab_srcloc loc, const ab_beam *b, int n, const char (*label)[8],
+                            const ab_beam_kind *kind, const int *order);
 
 /* Build the blade (writing its matrices with --dump-matrices) and run a MAC-tracked sweep over np points
  * (H[i], Omega[i]); either array may be NULL: then so->H or so->omega at every point. n_modes branches.

@@ -391,6 +391,14 @@ check(err == "examples/bo105.yaml:35:3: warning: 7 modes beyond what the mesh re
       "on 40 timoshenko elements a mode is resolved up to order 20 in flap and lag, 6 in torsion and axial (frequency "
       "error below about 0.4 %; 1 % at about 1.3 times that order); refine the mesh (--elements) for them\n".replace(
           "examples/bo105.yaml", ex("bo105.yaml")), "unresolved-mode warning with the mesh's location (stderr %s)" % err.strip())
+rc, out, err = run("fan", ex("bo105.yaml"), "--rpm", "0:400:3", "--modes", "30", "--json")
+if rc == 0:
+    j = json.loads(out)
+    check([b["label"] for b in j["branches"] if not b["resolved"]] == ["7T", "8T", "9T", "10T", "11T", "12T", "13T"],
+          "fan branches: 7T..13T unresolved on 40 elements")
+    check(all([m["resolved"] for m in p["modes"]].count(False) == 7 for p in j["points"]), "fan points: 7 unresolved modes each")
+check(rc == 0 and "warning: 7 modes beyond what the mesh resolves (7T, 8T, 9T, 10T, 11T, 12T, 13T)" in err,
+      "fan: the unresolved-mode warning (stderr %s)" % err.strip())
 rc, out, err = run("modes", ex("bo105.yaml"), "--modes", "30", "--elements", "80")
 check(rc == 0 and err == "", "30 modes on 80 elements: all resolved, no warning (stderr %s)" % err.strip())
 rc, out, err = run("modes", ex("bo105.yaml"), "--modes", "30", "--element", "flt", "--json")
