@@ -368,6 +368,13 @@ check(rc == 2 and out == "" and err == "aeroblade: error: static instability (di
       "20000 rpm: omega^2 = 17534.4 and -2.62309e+06 rad^2/s^2, type axial), K is no longer positive definite (spin "
       "softening exceeds the stiffness) and there are no vibration modes beyond; end the sweep below that speed\n",
       "fan through the divergence: onset 12680.8 rpm, exit 2 (rc %d, stderr %s)" % (rc, err.strip()))
+rc, out, err = run("hstudy", ex("bo105.yaml"), "--H", "1,0.9,0.8", "--rpm", "12000")
+# 1A at H = 0.9: omega^2 = 7923 rad^2/s^2, falling by ~1.76e6 per unit H (its stiffness at rest): zero at H ~ 0.8955
+check(rc == 2 and out == "" and err == "aeroblade: error: static instability (divergence) below H = 0.895507 at rotor speed "
+      "1256.64 rad/s (12000 rpm): there the lowest eigenvalue of K = H Ke + Omega^2 Komega crosses zero (at the sweep's "
+      "points H = 0.9 and 0.8: omega^2 = 7923.36 and -168417 rad^2/s^2, type axial), K is no longer positive definite "
+      "and there are no vibration modes beyond; keep H above that value\n",
+      "hstudy through the divergence: onset H = 0.8955, exit 2 (stderr %s)" % err.strip())
 rc, out, err = run("fan", ex("bo105.yaml"), "--rpm", "0:12000:5", "--json")
 check(rc == 0, "fan below the onset still exit 0 (stderr %s)" % err.strip())
 
