@@ -244,6 +244,7 @@ int ab_cli_modes(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
 
   AB_TRY(ab_beam_create(ctx, model, &so.beam, &beam));
   if (c->dump_dir) AB_TRY(ab_cli_dump_matrices(ctx, c, beam, ab_cli_out_path(c, c->dump_dir, buf, sizeof buf)));
+  if (r > 0) AB_TRY(ab_cli_check_modes(ctx, n_modes, beam)); /* asked for: refused beyond the DOFs, not clamped */
   if (n_modes > ab_beam_n_dof(beam)) n_modes = ab_beam_n_dof(beam);
   mo.n_modes = n_modes;
   AB_TRY(ab_modal_result_create(ctx, ab_beam_n_dof(beam), n_modes, &res));
@@ -252,6 +253,7 @@ int ab_cli_modes(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
   if (coriolis || damped || ab_beam_C(beam) || so.omega != 0.0)
     AB_TRY(ab_modal_structural_check(ctx, model, beam, &mo, so.H));
   if (coriolis || damped || ab_beam_C(beam)) {
+    AB_TRY(ab_modal_static_check(ctx, beam, &mo, so.H, so.omega)); /* a divergence is not a gyroscopic mode */
     AB_TRY(ab_modal_gyro_create(ctx, ab_beam_M(beam), ab_beam_Ke(beam), ab_beam_Komega(beam), ab_beam_G(beam),
                                 ab_beam_C(beam), &mo, &gyro));
     if (shapes) AB_TRY(ab_modal_result_complex(ctx, res)); /* complex shapes: real and imaginary columns */
@@ -263,6 +265,8 @@ int ab_cli_modes(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
   }
   AB_TRY(ab_modal_classify(ctx, res, ab_beam_M(beam), ab_beam_dof_kind(beam)));
   AB_TRY(ab_modal_zero_modes(ctx, model, beam, res, so.H, so.omega));
+  ab_cli_warn_unresolved(ctx, so.beam.n_elements > 0 ? AB_SRCLOC_NONE : model->mesh_loc, beam, res->n,
+                         (const char(*)[8])res->label, res->kind, res->order);
   if (shapes) {
     AB_TRY(write_shapes(ctx, beam, res, ab_cli_out_path(c, shapes, buf, sizeof buf)));
     ab_cli_wrote(c, buf);
@@ -284,10 +288,12 @@ int ab_cli_modes(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
     cJSON_AddNumberToObject(o, "rpm", so.omega / AB_RPM);
     cJSON_AddNumberToObject(o, "stiffness_factor", so.H);
     cJSON_AddBoolToObject(o, "coriolis", coriolis);
-    for (int k = 0; k < res->n; k++)
-      cJSON_AddItemToArray(
-          arr, ab_cli_mode_json(k + 1, res->label[k], res->kind[k], res->omega[k], res->zeta ? res->zeta[k] : 0.0,
-                                res->energy + (size_t)k * AB_BEAM_NKIND, so.omega, res->residual[k]));
+    for (int k = 0; k < res->n; k++) {
+      cJSON *mj = ab_cli_mode_json(k + 1, res->label[k], res->kind[k], res->omega[k], res->zeta ? res->zeta[k] : 0.0,
+                                   res->energy + (size_t)k * AB_BEAM_NKIND, so.omega, res->residual[k]);
+      cJSON_AddBoolToObject(mj, "resolved", ab_cli_mode_resolved(beam, res->kind[k], res->order[k]));
+      cJSON_AddItemToArray(arr, mj);
+    }
     cJSON_AddItemToObject(o, "modes", arr);
     if (shapes) cJSON_AddStringToObject(o, "shapes", ab_cli_out_path(c, shapes, buf, sizeof buf));
     if (plot) cJSON_AddStringToObject(o, "plot", ab_cli_out_path(c, plot, buf, sizeof buf));
@@ -373,6 +379,11 @@ cleanup:
   return st;
 }
 
+/* Plausible Lock numbers: articulated and hingeless rotors lie at about 3-15 (Johnson, Rotorcraft Aeromechanics,
+ * 2013, ch. 5); outside 1-20 a unit slip in the mass or chord column is likelier than a real blade. */
+#define AB_CLI_LOCK_MIN 1.0
+#define AB_CLI_LOCK_MAX 20.0
+
 /* ---- check ------------------------------------------------------------------------------------- */
 
 int ab_cli_check(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
@@ -401,6 +412,12 @@ int ab_cli_check(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
     double lock = 0, sigma = 0, a_lift = 0, c_ref = 0;
     int have_aero = 0;
     AB_TRY(lock_and_solidity(ctx, model, sum.flap_inertia, &lock, &sigma, &a_lift, &c_ref, &have_aero));
+    if (have_aero && !(lock >= AB_CLI_LOCK_MIN && lock <= AB_CLI_LOCK_MAX)) /* rotors: about 3-15 */
+      ab_warn_set(ctx, model->aero.loc,
+                  "Lock number gamma = rho a c R^4 / I_beta = %.4g is outside the usual %g-%g (density %.4g kg/m^3, "
+                  "lift slope %.4g 1/rad, chord %.4g m, R = %.4g m, flap inertia %.4g kg m^2): check the section "
+                  "table's mass [kg/m] and chord [m] units and operating.density",
+                  lock, AB_CLI_LOCK_MIN, AB_CLI_LOCK_MAX, model->operating.density, a_lift, c_ref, R, sum.flap_inertia);
     if (c->json) {
       cJSON *o = cJSON_CreateObject(), *w = cJSON_CreateArray();
       cJSON_AddStringToObject(o, "command", "check");

@@ -337,5 +337,114 @@ for y in cases:
     check(p.returncode == 1 and p.stdout.strip() == "", "%s: exit 1 and no output (rc %d)" % (name, p.returncode))
     check(got == want, "%s: messages\n  got:      %s\n  expected: %s" % (name, got, want))
 
+# --- static instability (issue 15): negative omega^2 of K(Omega) = H Ke + Omega^2 Komega are a divergence, not modes.
+# BO-105's first axial mode (1327 rad/s at rest) is softened by -m Omega^2 u^2: K loses positive definiteness at
+# 1327.93 rad/s = 12680.8 rpm (the fan's bisection); modes at 12680 rpm still has 1A at 14.96 rad/s, at 12682 rpm not.
+rc, out, err = run("modes", ex("bo105.yaml"), "--rpm", "1e9")
+check(rc == 2 and out == "" and err == "aeroblade: error: static instability (divergence) at rotor speed 1.0472e+08 rad/s "
+      "(1e+09 rpm), H = 1: K = H Ke + Omega^2 Komega is not positive definite, 7 negative eigenvalues among the 7 modes "
+      "computed: mode 1 (1A, axial) omega^2 = -1.09662e+16 rad^2/s^2; mode 2 (2A, axial) omega^2 = -1.09662e+16 "
+      "rad^2/s^2; mode 3 (3A, axial) omega^2 = -1.09662e+16 rad^2/s^2; ...; spin softening exceeds the stiffness there, "
+      "so these are not vibration modes: lower the rotor speed (rpm or rad/s?)\n",
+      "modes --rpm 1e9: divergence, exit 2, no table (rc %d, stderr %s)" % (rc, err.strip()))
+rc, out, err = run("modes", ex("bo105.yaml"), "--rpm", "1e9", "--json")
+check(rc == 2 and out == "" and "static instability (divergence)" in err, "modes --rpm 1e9 --json: exit 2, no JSON")
+rc, out, err = run("modes", ex("bo105.yaml"), "--rpm", "1e9", "--coriolis", "--modes", "3")
+check(rc == 2 and out == "" and err == "aeroblade: error: static instability (divergence) at rotor speed 1.0472e+08 rad/s "
+      "(1e+09 rpm), H = 1: K = H Ke + Omega^2 Komega is not positive definite, 3 negative eigenvalues among the 3 modes "
+      "computed: mode 1 (1A, axial) omega^2 = -1.09662e+16 rad^2/s^2; mode 2 (2A, axial) omega^2 = -1.09662e+16 "
+      "rad^2/s^2; mode 3 (3A, axial) omega^2 = -1.09662e+16 rad^2/s^2; spin softening exceeds the stiffness there, so "
+      "these are not vibration modes: lower the rotor speed (rpm or rad/s?)\n",
+      "modes --coriolis --rpm 1e9: the same divergence, not roots with damping -1 (stderr %s)" % err.strip())
+rc, out, err = run("modes", ex("bo105.yaml"), "--rpm", "12682", "--modes", "2")
+check(rc == 2 and out == "" and "1 negative eigenvalue among the 2 modes computed: mode 1 (1A, axial) omega^2 = -332.49 rad^2/s^2;" in err,
+      "modes just past the onset: exit 2 (stderr %s)" % err.strip())
+rc, out, err = run("modes", ex("bo105.yaml"), "--rpm", "12680", "--modes", "1", "--json")
+check(rc == 0 and abs(json.loads(out)["modes"][0]["omega"] - 14.9586) < 1e-3 if rc == 0 else False,
+      "modes just below the onset: 1A at 14.96 rad/s")
+rc, out, err = run("fan", ex("bo105.yaml"), "--rpm", "0:20000:3")
+check(rc == 2 and out == "" and err == "aeroblade: error: static instability (divergence) from 1327.93 rad/s (12680.8 rpm), "
+      "H = 1: there the lowest eigenvalue of K = H Ke + Omega^2 Komega crosses zero (at the sweep's points 10000 and "
+      "20000 rpm: omega^2 = 17534.4 and -2.62309e+06 rad^2/s^2, type axial), K is no longer positive definite (spin "
+      "softening exceeds the stiffness) and there are no vibration modes beyond; end the sweep below that speed\n",
+      "fan through the divergence: onset 12680.8 rpm, exit 2 (rc %d, stderr %s)" % (rc, err.strip()))
+rc, out, err = run("hstudy", ex("bo105.yaml"), "--H", "1,0.9,0.8", "--rpm", "12000")
+# 1A at H = 0.9: omega^2 = 7923 rad^2/s^2, falling by ~1.76e6 per unit H (its stiffness at rest): zero at H ~ 0.8955
+check(rc == 2 and out == "" and err == "aeroblade: error: static instability (divergence) below H = 0.895507 at rotor speed "
+      "1256.64 rad/s (12000 rpm): there the lowest eigenvalue of K = H Ke + Omega^2 Komega crosses zero (at the sweep's "
+      "points H = 0.9 and 0.8: omega^2 = 7923.36 and -168417 rad^2/s^2, type axial), K is no longer positive definite "
+      "and there are no vibration modes beyond; keep H above that value\n",
+      "hstudy through the divergence: onset H = 0.8955, exit 2 (stderr %s)" % err.strip())
+rc, out, err = run("fan", ex("bo105.yaml"), "--rpm", "0:12000:5", "--json")
+check(rc == 0, "fan below the onset still exit 0 (stderr %s)" % err.strip())
+
+# --- --modes beyond the DOFs refused (issue 15), modes beyond what the mesh resolves flagged ------------------
+msg240 = ("aeroblade: error: --modes %d is more than the model has: 240 free DOFs (40 timoshenko elements, after the root "
+          "constraints) give at most 240 modes; give --modes 240 or less, or refine the mesh (--elements)\n")
+rc, out, err = run("modes", ex("bo105.yaml"), "--modes", "500")
+check(rc == 1 and out == "" and err == msg240 % 500, "modes --modes 500 on 240 DOFs: exit 1 (rc %d, stderr %s)" % (rc, err.strip()))
+rc, out, err = run("fan", ex("bo105.yaml"), "--rpm", "0:400:3", "--modes", "241")
+check(rc == 1 and out == "" and err == msg240 % 241, "fan --modes 241: exit 1 (stderr %s)" % err.strip())
+rc, out, err = run("modes", ex("bo105.yaml"), "--modes", "240", "--json")
+check(rc == 0 and len(json.loads(out)["modes"]) == 240 if rc == 0 else False, "modes --modes 240 (= the DOFs) accepted")
+# rule (cli/struct_common.h): resolved up to order n/2 in bending, n/6 in the Timoshenko element's torsion and axial
+rc, out, err = run("modes", ex("bo105.yaml"), "--modes", "30", "--json")
+if rc == 0:
+    ms = json.loads(out)["modes"]
+    check(all(isinstance(m["resolved"], bool) for m in ms), "every mode has resolved")
+    check([m["label"] for m in ms if not m["resolved"]] == ["7T", "8T", "9T", "10T", "11T", "12T", "13T"],
+          "30 BO-105 modes on 40 elements: 7T..13T unresolved (%s)" % [m["label"] for m in ms if not m["resolved"]])
+check(err == "examples/bo105.yaml:35:3: warning: 7 modes beyond what the mesh resolves (7T, 8T, 9T, 10T, 11T, 12T, 13T): "
+      "on 40 timoshenko elements a mode is resolved up to order 20 in flap and lag, 6 in torsion and axial (frequency "
+      "error below about 0.4 %; 1 % at about 1.3 times that order); refine the mesh (--elements) for them\n".replace(
+          "examples/bo105.yaml", ex("bo105.yaml")), "unresolved-mode warning with the mesh's location (stderr %s)" % err.strip())
+rc, out, err = run("fan", ex("bo105.yaml"), "--rpm", "0:400:3", "--modes", "30", "--json")
+if rc == 0:
+    j = json.loads(out)
+    check([b["label"] for b in j["branches"] if not b["resolved"]] == ["7T", "8T", "9T", "10T", "11T", "12T", "13T"],
+          "fan branches: 7T..13T unresolved on 40 elements")
+    check(all([m["resolved"] for m in p["modes"]].count(False) == 7 for p in j["points"]), "fan points: 7 unresolved modes each")
+check(rc == 0 and "warning: 7 modes beyond what the mesh resolves (7T, 8T, 9T, 10T, 11T, 12T, 13T)" in err,
+      "fan: the unresolved-mode warning (stderr %s)" % err.strip())
+rc, out, err = run("modes", ex("bo105.yaml"), "--modes", "30", "--elements", "80")
+check(rc == 0 and err == "", "30 modes on 80 elements: all resolved, no warning (stderr %s)" % err.strip())
+rc, out, err = run("modes", ex("bo105.yaml"), "--modes", "30", "--element", "flt", "--json")
+check(rc == 0 and all(m["resolved"] for m in json.loads(out)["modes"]) and err == "" if rc == 0 else False,
+      "flt (quadratic torsion): 30 modes on 40 elements resolved (stderr %s)" % err.strip())
+
+# --- plausibility warnings (issue 15): tip Mach, unit slips of the rotor speed, Lock number ----------------------
+import shutil
+for f in ("bo105_sections.csv", "naca0012.c81"):
+    shutil.copy(ex(f), os.path.join(A.work, f))
+bo_text = open(ex("bo105.yaml")).read()
+def bo_variant(name, old, new):
+    assert old in bo_text
+    p = os.path.join(A.work, name)
+    open(p, "w").write(bo_text.replace(old, new))
+    return p
+p424 = bo_variant("bo105_speed424.yaml", "  speed: 44.4", "  speed: 424")
+w424 = ("%s:29:10: warning: rotor speed 424 [rad/s] gives a tip speed Omega R = 2083 m/s, tip Mach number 6.12 at sound "
+        "speed 340.3 m/s (supersonic tips): did you mean speed_rpm: 424 (rpm; tip speed 218.1 m/s, Mach 0.641)?" % p424)
+rc, out, err = run("check", p424)
+check(rc == 0 and err == w424 + "\n", "check: speed 424 rad/s on a 4.912 m rotor names speed_rpm (stderr %s)" % err.strip())
+rc, out, err = run("check", p424, "--json")
+check(rc == 0 and json.loads(out)["warnings"] == [w424.split(": warning: ", 1)[1]] if rc == 0 else False,
+      "check --json lists the speed warning under warnings")
+rc, out, err = run("modes", p424, "--modes", "2", "--json")
+check(w424 in err, "modes on the same model prints the warning too (stderr %s)" % err.strip())
+prpm = bo_variant("bo105_rpm44.yaml", "  speed: 44.4", "  speed_rpm: 44.4")
+rc, out, err = run("check", prpm)
+check(rc == 0 and err == "%s:29:14: warning: rotor speed_rpm 44.4 [rpm] gives a tip speed Omega R = 22.84 m/s, tip Mach "
+      "number 0.0671, unusually slow: did you mean speed: 44.4 (rad/s; tip speed 218.1 m/s, Mach 0.641)?\n" % prpm,
+      "check: speed_rpm 44.4 names speed (stderr %s)" % err.strip())
+prho = bo_variant("bo105_rho.yaml", "  density: 1.225", "  density: 12.25")
+rc, out, err = run("check", prho)
+check(rc == 0 and err == "%s:39:1: warning: Lock number gamma = rho a c R^4 / I_beta = 50.8 is outside the usual 1-20 "
+      "(density 12.25 kg/m^3, lift slope 6.045 1/rad, chord 0.27 m, R = 4.912 m, flap inertia 229.1 kg m^2): check the "
+      "section table's mass [kg/m] and chord [m] units and operating.density\n" % prho,
+      "check: Lock number 50.8 flagged (stderr %s)" % err.strip())
+rc, out, err = run("check", ex("bo105.yaml"))
+check(rc == 0 and err == "", "check bo105 (tip Mach 0.641, Lock 5.08): no warning (stderr %s)" % err.strip())
+
 print("%d passed, %d failed" % (passed, failed))
 sys.exit(0 if failed == 0 and passed > 0 else 1)
