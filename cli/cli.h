@@ -2,7 +2,7 @@
  * SPDX-License-Identifier: GPL-2.0-or-later
  *
  * A command function receives the arguments after the subcommand name and the parsed common
- * options, prints its human table (or one JSON object with --json, spec/cli.md) on stdout, and
+ * options, prints its human table (or one JSON object with --json, docs/cli.md) on stdout, and
  * returns the process exit code (0 ok, 1 bad input/usage, 2 numerical failure, 3 internal).
  * Errors recorded in ctx are printed by main() as "file:line:col: error: ..." on stderr.
  */

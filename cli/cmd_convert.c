@@ -1,4 +1,4 @@
-/* aeroblade convert: write the aeroblade model (YAML + sections CSV) of a BModes input (spec/cli.md).
+/* aeroblade convert: write the aeroblade model (YAML + sections CSV) of a BModes input (docs/cli.md).
  * SPDX-License-Identifier: GPL-2.0-or-later
  *
  *   aeroblade convert FILE.bmi -o DIR [--json]

@@ -1,4 +1,4 @@
-/* aeroblade export: the reduced blade for a flight model (spec/export-format.md), MAT v5 or JSON.
+/* aeroblade export: the reduced blade for a flight model (docs/export-format.md), MAT v5 or JSON.
  * SPDX-License-Identifier: GPL-2.0-or-later */
 #include <cjson/cJSON.h>
 #include <stdio.h>

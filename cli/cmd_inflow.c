@@ -1,4 +1,4 @@
-/* aeroblade inflow: steady inflow of the model's inflow model under given loads (spec/cli.md).
+/* aeroblade inflow: steady inflow of the model's inflow model under given loads (docs/cli.md).
  * SPDX-License-Identifier: GPL-2.0-or-later
  *
  *   aeroblade inflow MODEL --ct X [--mu X] [--cmx X --cmy X] [--alpha-disk DEG] [--model NAME]

@@ -249,7 +249,7 @@ int ab_cli_modes(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
   mo.n_modes = n_modes;
   AB_TRY(ab_modal_result_create(ctx, ab_beam_n_dof(beam), n_modes, &res));
   /* gyroscopic/damped first-order solve with --coriolis, and automatically when the model has a lag damper
-   * or structural damping (spec/cli.md, DESIGN.md "Modes") */
+   * or structural damping (docs/cli.md, docs/theory.md) */
   if (coriolis || damped || ab_beam_C(beam) || so.omega != 0.0)
     AB_TRY(ab_modal_structural_check(ctx, model, beam, &mo, so.H));
   if (coriolis || damped || ab_beam_C(beam)) {
@@ -337,7 +337,7 @@ cleanup:
   return 0;
 }
 
-/* Lock number and solidity (spec/cli.md "Conventions"): thrust-weighted chord
+/* Lock number and solidity (docs/cli.md "Conventions"): thrust-weighted chord
  * c_ref = int c r^2 dr / int r^2 dr over the blade, sigma = Nb c_ref / (pi R), gamma = rho a c_ref R^4 / I_beta
  * with a the lift-curve slope near zero lift at M = 0 of the airfoil at 0.75 R. *have = 0 without aero data. */
 static ab_status lock_and_solidity(ab_ctx *ctx, const ab_input_model *m, double I_beta, double *lock, double *sigma,

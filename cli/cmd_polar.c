@@ -1,4 +1,4 @@
-/* aeroblade polar: look up CL, CD, CM in a C81 airfoil table (spec/cli.md).
+/* aeroblade polar: look up CL, CD, CM in a C81 airfoil table (docs/cli.md).
  * SPDX-License-Identifier: GPL-2.0-or-later
  *
  *   aeroblade polar FILE.c81 --alpha DEG|FROM:TO:N|A1,A2,.. --mach M|FROM:TO:N|M1,M2,.. [--plot FILE] [--json]

@@ -1,7 +1,7 @@
 /* aeroblade command-line program: dispatch, common options, error printing, exit codes.
  * SPDX-License-Identifier: GPL-2.0-or-later
  *
- *   aeroblade <command> MODEL [options]      (../shared/spec/cli.md)
+ *   aeroblade <command> MODEL [options]      (docs/cli.md)
  * Exit status: 0 success; 1 bad input or usage; 2 numerical failure; 3 internal error. */
 #define _POSIX_C_SOURCE 200809L
 #include <cjson/cJSON.h>
@@ -73,7 +73,7 @@ static const command commands[] = {
     {"convert", ab_cli_convert, "aeroblade convert FILE.bmi -o DIR",
      "write the aeroblade model (YAML + CSV) of a BModes input", 0},
     {"export", ab_cli_export, "aeroblade export MODEL --format mat|json -o FILE [--modes N] [--json]",
-     "export the reduced blade for a flight model (MAT v5 or JSON, spec/export-format.md)", 0},
+     "export the reduced blade for a flight model (MAT v5 or JSON, docs/export-format.md)", 0},
 };
 #define N_COMMANDS ((int)(sizeof commands / sizeof commands[0]))
 
@@ -85,13 +85,13 @@ static void usage(FILE *f) {
   for (int i = 0; i < N_COMMANDS; i++) fprintf(f, "  %-9s %s\n", commands[i].name, commands[i].summary);
   fprintf(f,
           "\ncommon options:\n"
-          "  --json              one JSON object on stdout (schemas: spec/cli.md)\n"
+          "  --json              one JSON object on stdout (schemas: docs/cli.md)\n"
           "  --out DIR           directory for output files (CSV, plots, exports); created if missing\n"
           "  --dump-matrices DIR write the constrained global matrices (Matrix Market) and their DOF map dofs.csv\n"
           "  --quiet             no progress and no \"wrote FILE\" lines on stderr\n"
           "  --help              this text, or a command's options: aeroblade <command> --help\n"
           "  --version           print the version\n\n"
-          "MODEL is an aeroblade YAML model (spec/input-format.md) or an NREL BModes .bmi file.\n"
+          "MODEL is an aeroblade YAML model (docs/input-format.md) or an NREL BModes .bmi file.\n"
           "Exit status: 0 ok, 1 bad input or usage, 2 numerical failure, 3 internal error.\n");
 }
 

@@ -66,7 +66,7 @@ int ab_cli_struct_opts_parse(ab_ctx *ctx, ab_cli_args *a, const ab_input_model *
   return bad;
 }
 
-/* Torsion modes need torsional inertia (spec/input-format.md "Section table"). */
+/* Torsion modes need torsional inertia (docs/input-format.md "Section table"). */
 ab_status ab_cli_check_torsion_inertia(ab_ctx *ctx, const ab_input_model *m) {
   const ab_input_sections *s = &m->sections;
   double sum = 0;

@@ -17,7 +17,7 @@ typedef struct ab_cli_struct_opts {
 
 /* Parse --rpm/--omega, --H, --element, --elements. Returns the number of problems (recorded in ctx). */
 int ab_cli_struct_opts_parse(ab_ctx *ctx, ab_cli_args *a, const ab_input_model *m, ab_cli_struct_opts *o);
-/* Torsion modes need torsional inertia (spec/input-format.md): a located error when it is zero everywhere. */
+/* Torsion modes need torsional inertia (docs/input-format.md): a located error when it is zero everywhere. */
 ab_status ab_cli_check_torsion_inertia(ab_ctx *ctx, const ab_input_model *m);
 /* --dump-matrices DIR: M.mtx, Ke.mtx, Komega.mtx, G.mtx (C.mtx when damping exists) and dofs.csv (row, node, element,
  * r, dof, kind of every row of the matrices), each announced (ab_cli_wrote). */
@@ -32,7 +32,7 @@ void *ab_cli_factors_json(const ab_input_model *m);
 /* ab_cli_json_print for a command on a model: adds, unless the command set them, "stiffness_factor" (the model's H)
  * and "factors" (ab_cli_factors_json), then the provenance. */
 void ab_cli_json_print_model(const ab_cli_common *c, const char *path, const ab_input_model *m, void *cjson_object);
-/* One mode as a cJSON object (spec/cli.md "modes" entry); energy has AB_BEAM_NKIND fractions; residual < 0 omitted. */
+/* One mode as a cJSON object (docs/cli.md "modes" entry); energy has AB_BEAM_NKIND fractions; residual < 0 omitted. */
 void *ab_cli_mode_json(int n, const char *label, int kind, double omega, double zeta, const double *energy,
                        double Omega, double residual);
 
