@@ -214,22 +214,20 @@ int ab_cli_fan(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
     cJSON_AddBoolToObject(o, "per_rev_axis", per_rev_axis);
     for (int i = 0; i < np; i++) {
       cJSON *p = cJSON_CreateObject(), *ms = cJSON_CreateArray();
-      int order[256], no = nb < 256 ? nb : 256;
-      for (int b = 0; b < no; b++) order[b] = b;
-      for (int x = 1; x < no; x++) /* insertion sort by frequency at this point */
-        for (int y = x; y > 0 && sw->omega[(size_t)i * nb + order[y]] < sw->omega[(size_t)i * nb + order[y - 1]]; y--) {
-          int t = order[y];
-          order[y] = order[y - 1];
-          order[y - 1] = t;
-        }
+      /* the point's own labels (as `modes` at this speed); each mode also names its branch */
+      int order[256], kind[256], no = nb < 256 ? nb : 256;
+      char lab[256][8];
+      ab_cli_point_labels(no, sw->omega + (size_t)i * nb, sw->energy + (size_t)i * nb * AB_BEAM_NKIND, order, kind,
+                          lab);
       cJSON_AddNumberToObject(p, "rotor_speed", sw->Omega[i]);
       cJSON_AddNumberToObject(p, "rpm", sw->Omega[i] / AB_RPM);
       for (int k = 0; k < no; k++) {
         int b = order[k];
-        cJSON *mj = ab_cli_mode_json(k + 1, sw->label[b], sw->kind[b], sw->omega[(size_t)i * nb + b],
-                                     sw->zeta[(size_t)i * nb + b], sw->energy + ((size_t)i * nb + b) * AB_BEAM_NKIND,
-                                     sw->Omega[i], -1);
-        cJSON_AddBoolToObject(mj, "resolved", ab_cli_mode_resolved(beam, sw->kind[b], atoi(sw->label[b])));
+        cJSON *mj =
+            ab_cli_mode_json(k + 1, lab[b], kind[b], sw->omega[(size_t)i * nb + b], sw->zeta[(size_t)i * nb + b],
+                             sw->energy + ((size_t)i * nb + b) * AB_BEAM_NKIND, sw->Omega[i], -1);
+        cJSON_AddStringToObject(mj, "branch", sw->label[b]);
+        cJSON_AddBoolToObject(mj, "resolved", ab_cli_mode_resolved(beam, kind[b], atoi(lab[b])));
         cJSON_AddItemToArray(ms, mj);
       }
       cJSON_AddItemToObject(p, "modes", ms);

@@ -247,11 +247,19 @@ int ab_cli_hstudy(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
     for (int i = 0; i < nH; i++) {
       cJSON *cs = cJSON_CreateObject(), *ms = cJSON_CreateArray();
       cJSON_AddNumberToObject(cs, "H", H[i]);
-      for (int b = 0; b < nb; b++) {
-        cJSON *mj = ab_cli_mode_json(b + 1, sw->label[b], sw->kind[b], sw->omega[(size_t)i * nb + b],
-                                     sw->zeta[(size_t)i * nb + b], sw->energy + ((size_t)i * nb + b) * AB_BEAM_NKIND,
-                                     so.omega, -1);
-        cJSON_AddBoolToObject(mj, "resolved", ab_cli_mode_resolved(beam, sw->kind[b], atoi(sw->label[b])));
+      /* the case's own labels in increasing frequency (as `modes` at this H); each mode also names its branch */
+      int order[256], kind[256];
+      char lab[256][8];
+      const int no = nb < 256 ? nb : 256;
+      ab_cli_point_labels(no, sw->omega + (size_t)i * nb, sw->energy + (size_t)i * nb * AB_BEAM_NKIND, order, kind,
+                          lab);
+      for (int k = 0; k < no; k++) {
+        const int b = order[k];
+        cJSON *mj =
+            ab_cli_mode_json(k + 1, lab[b], kind[b], sw->omega[(size_t)i * nb + b], sw->zeta[(size_t)i * nb + b],
+                             sw->energy + ((size_t)i * nb + b) * AB_BEAM_NKIND, so.omega, -1);
+        cJSON_AddStringToObject(mj, "branch", sw->label[b]);
+        cJSON_AddBoolToObject(mj, "resolved", ab_cli_mode_resolved(beam, kind[b], atoi(lab[b])));
         cJSON_AddItemToArray(ms, mj);
       }
       cJSON_AddItemToObject(cs, "modes", ms);

@@ -115,7 +115,5 @@ void ab_coupling_rotor_history_reset(ab_coupling_rotor *r);
 ab_status ab_coupling_rhs(ab_ctx *ctx, ab_coupling_rotor *r, double psi, const double *y, double *dydt);
 /* Steady inflow state of the loads (CT, CMx, CMy) into x (ni entries). */
 ab_status ab_coupling_inflow_steady(ab_ctx *ctx, ab_coupling_rotor *r, double ct, double cmx, double cmy, double *x);
-/* Momentum inflow lambda_0 = ct / (2 sqrt(mu^2 + (lambda_free + lambda_0)^2)), Newton from lam0 (0 if ct <= 0). */
-double ab_coupling_momentum(double ct, double mu, double lambda_free, double lam0);
 
 #endif

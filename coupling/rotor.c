@@ -936,21 +936,6 @@ ab_status ab_coupling_inflow_steady(ab_ctx *ctx, ab_coupling_rotor *r, double ct
   return ab_aero_inflow_steady_loads(ctx, r->inflow, &fl, ct, cmx, cmy, x, NULL);
 }
 
-/* Momentum solution lambda_0 = CT / (2 sqrt(mu^2 + (lambda_free + lambda_0)^2)) by Newton from lam0. */
-double ab_coupling_momentum(double ct, double mu, double lambda_free, double lam0) {
-  double l = lam0 > 0.0 ? lam0 : sqrt(fabs(ct) / 2.0) + 1e-3;
-  if (ct <= 0.0) return 0.0;
-  for (int it = 0; it < 50; it++) {
-    const double lam = lambda_free + l, VT = sqrt(mu * mu + lam * lam);
-    const double g = 2.0 * l * VT - ct;
-    const double dg = 2.0 * VT + 2.0 * l * lam / (VT > 0.0 ? VT : 1e-300);
-    const double dl = g / dg;
-    l -= dl;
-    if (l < 0.0) l = 0.5 * (l + dl);
-    if (fabs(dl) <= 1e-15 * (fabs(l) + 1e-12)) break;
-  }
-  return l;
-}
 
 ab_status ab_coupling_rotor_init(ab_ctx *ctx, ab_coupling_rotor *r, double psi0, int inflow_from_momentum) {
   ab_status st = AB_OK;

@@ -267,5 +267,23 @@ if os.path.exists(ghm):
         if os.path.exists(f):
             os.remove(f)
 
+# one labelling rule across commands: at 260 rpm the articulated blade's modes carry the same labels whatever the sweep
+# (the branches keep their MAC-tracked names under "branch"), and hstudy at H = 1 names the GHM modes as modes does
+art = os.path.join(A.examples, "articulated.yaml")
+labels = []
+for rng in ("0:300:31", "250:260:3"):
+    rc, out, _ = run("fan", art, "--rpm", rng, "--json")
+    pt = [q for q in json.loads(out)["points"] if abs(q["rpm"] - 260.0) < 1e-9] if rc == 0 else []
+    labels.append([m["label"] for m in pt[0]["modes"]] if pt else None)
+    check(pt and all("branch" in m for m in pt[0]["modes"]), "fan %s: every mode names its branch" % rng)
+check(labels[0] is not None and labels[0] == labels[1], "fan labels at 260 rpm independent of the sweep: %s / %s" %
+      (labels[0], labels[1]))
+ghm = os.path.join(A.examples, "ghm.yaml")
+rc1, o1, _ = run("hstudy", ghm, "--H", "1", "--json")
+rc2, o2, _ = run("modes", ghm, "--json")
+lh = [m["label"] for m in json.loads(o1)["cases"][0]["modes"]] if rc1 == 0 else None
+lm = [m["label"] for m in json.loads(o2)["modes"]] if rc2 == 0 else None
+check(lh is not None and lh == lm, "hstudy --H 1 labels = modes labels: %s / %s" % (lh, lm))
+
 print("%d passed, %d failed" % (passed, failed))
 sys.exit(0 if failed == 0 and passed > 0 else 1)
