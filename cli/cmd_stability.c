@@ -190,10 +190,30 @@ int ab_cli_stability(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
       sf[k] = sr[k];
       sf[k].y = yf + (size_t)k * n_rpm;
     }
-    char extra[256];
-    snprintf(extra, sizeof extra, "set arrow from graph 0, first 0 to graph 1, first 0 nohead lw 2 lc rgb 'red'");
+    /* the unstable range: where the largest real part is > 0, its ends interpolated linearly between points, shaded
+     * in both panels behind the curves */
+    char extra[4096];
+    int len =
+        snprintf(extra, sizeof extra, "set arrow from graph 0, first 0 to graph 1, first 0 nohead lw 2 lc rgb 'red'\n");
+    double lo = NAN, prev = NAN;
+    for (int i = 0; i <= n_rpm && len < (int)sizeof extra - 200; i++) {
+      double mx = -INFINITY;
+      if (i < n_rpm)
+        for (int j = 0; j < res[i]->n; j++) mx = fmax(mx, res[i]->modes[j].real);
+      const int uns = i < n_rpm && mx > 0.0;
+      if (uns && isnan(lo)) lo = i == 0 ? rpm[0] : rpm[i - 1] + (rpm[i] - rpm[i - 1]) * (0.0 - prev) / (mx - prev);
+      if (!uns && !isnan(lo)) {
+        const double hi = i == n_rpm ? rpm[n_rpm - 1] : rpm[i - 1] + (rpm[i] - rpm[i - 1]) * prev / (prev - mx);
+        len += snprintf(extra + len, sizeof extra - (size_t)len,
+                        "set object rect from first %.17g, graph 0 to first %.17g, graph 1 behind fc rgb '#ffd8d8' "
+                        "fs solid noborder\nset label 'unstable' at first %.17g, graph 0.96 center tc rgb '#c00000'\n",
+                        lo, hi, 0.5 * (lo + hi));
+        lo = NAN;
+      }
+      prev = mx;
+    }
     ab_plot pan[2] = {{NULL, "", "rotor speed [rpm]", "real part [1/s] (> 0 unstable)", 0, 0, 0, 0, extra, nt, sr},
-                      {NULL, "", "rotor speed [rpm]", "frequency [Hz]", 0, 0, 0, 0, NULL, nt, sf}};
+                      {NULL, "", "rotor speed [rpm]", "frequency [Hz]", 0, 0, 0, 0, extra, nt, sf}};
     char buf[4096];
     st = ab_cli_plot_panels(ctx, ab_cli_out_path(c, plot, buf, sizeof buf), "aeroelastic stability", 2, pan);
     ab_free(x);

@@ -260,6 +260,30 @@ int main(void) {
                     fabs(rg[3] / rg[0] - 1.0) < 0.005 && fabs(rg[3] - rg[0]) < fabs(rg[2] - rg[0]) &&
                     fabs(rg[2] - rg[0]) < fabs(rg[1] - rg[0]),
                 "ground effect on the regressing lag: noticeable at 0.5 R, fading by 1.5 R, monotone");
+  /* pitch-flap flutter: the GHM blade with its centre of mass 2 mm aft of the elastic axis is stable at 350 rpm and
+   * its torsion modes are unstable at 375 rpm (onset about 363 rpm); the plot shades the unstable range */
+  snprintf(cmd, sizeof cmd,
+           "%s stability %s/../tests/coupling/data/ghm_aft_cg.yaml --collective 8 --rpm 350,375 --modes 4 --plot "
+           "cli_flutter.png --json",
+           AB_CLI, AB_EXAMPLES_DIR);
+  rc = run(cmd, out, sizeof out, err, sizeof err);
+  j = cJSON_Parse(out);
+  {
+    const cJSON *ls = j ? cJSON_GetObjectItemCaseSensitive(j, "least_stable") : NULL;
+    const cJSON *lab = ls ? cJSON_GetObjectItemCaseSensitive(ls, "label") : NULL;
+    const cJSON *pts = j ? cJSON_GetObjectItemCaseSensitive(j, "points") : NULL;
+    double worst350 = -INFINITY;
+    const cJSON *m,
+        *ms = cJSON_IsArray(pts) ? cJSON_GetObjectItemCaseSensitive(cJSON_GetArrayItem(pts, 0), "modes") : NULL;
+    cJSON_ArrayForEach(m, ms) worst350 = fmax(worst350, num(m, "real"));
+    FILE *pf = fopen("cli_flutter.png", "rb");
+    if (pf) fclose(pf);
+    AB_TEST_CHECK(rc == 0 && ls && num(ls, "rpm") == 375.0 && num(ls, "real") > 0.0 && cJSON_IsString(lab) &&
+                      strstr(lab->valuestring, "torsion") && worst350 < 0.0 && pf,
+                  "aft centre of mass: stable at 350 rpm (%.4g), torsion flutter at 375 rpm (%s %.4g), plot written",
+                  worst350, cJSON_IsString(lab) ? lab->valuestring : "?", ls ? num(ls, "real") : NAN);
+  }
+  cJSON_Delete(j);
   snprintf(cmd, sizeof cmd, "%s stability %s/ghm.yaml --mu 0.2 --method eigen", AB_CLI, AB_EXAMPLES_DIR);
   rc = run(cmd, out, sizeof out, err, sizeof err);
   AB_TEST_CHECK(rc == 1 && strstr(err, "the eigen method needs an axisymmetric rotor"),
