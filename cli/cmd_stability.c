@@ -14,9 +14,17 @@
 
 #define MAX_TRACKS 64
 
-/* One analysis point: reduced blade at omega, periodic state (trimmed or at the collective), stability. */
+/* The previous sweep point's periodic state and controls: the next point's first guess. */
+typedef struct warm_start {
+  int ny, have;
+  double *y;
+  ab_coupling_controls c;
+} warm_start;
+
+/* One analysis point: reduced blade at omega, periodic state (trimmed or at the collective), stability; from the
+ * warm start when it has one of the same size. */
 static ab_status point(ab_ctx *ctx, const ab_input_model *model, int n_modes, double omega, double mu, int trim,
-                       double ct, double coll, const ab_coupling_stab_opts *so, double *coll_out,
+                       double ct, double coll, const ab_coupling_stab_opts *so, warm_start *w, double *coll_out,
                        ab_coupling_stab_result **res) {
   ab_status st = AB_OK;
   ab_coupling_blade *bl = NULL;
@@ -32,6 +40,11 @@ static ab_status point(ab_ctx *ctx, const ab_input_model *model, int n_modes, do
   if (!trim) c.collective = coll;
   ab_coupling_rotor_set_controls(rot, &c);
   AB_TRY(ab_coupling_rotor_init(ctx, rot, 0.0, 1));
+  const int ny = ab_coupling_rotor_n_state(rot);
+  if (w && w->have && w->ny == ny) {
+    ab_coupling_rotor_state_set(rot, w->y);
+    if (trim) ab_coupling_rotor_set_controls(rot, &w->c);
+  }
   if (trim) {
     ab_coupling_trim_opts to;
     ab_coupling_trim_result tr;
@@ -44,6 +57,18 @@ static ab_status point(ab_ctx *ctx, const ab_input_model *model, int n_modes, do
   }
   ab_coupling_rotor_get_controls(rot, &c);
   *coll_out = c.collective;
+  if (w) {
+    if (w->ny != ny) {
+      ab_free(w->y);
+      w->y = NULL;
+      w->ny = 0;
+      AB_ALLOC(w->y, ny);
+      w->ny = ny;
+    }
+    ab_coupling_rotor_state_get(rot, w->y);
+    w->c = c;
+    w->have = 1;
+  }
   AB_TRY(ab_coupling_stability(ctx, rot, so, res));
 cleanup:
   ab_coupling_rotor_destroy(&rot);
@@ -56,6 +81,9 @@ int ab_cli_stability(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
   ab_input_model *model = NULL;
   ab_coupling_stab_result **res = NULL;
   double *rpm = NULL, *coll_used = NULL, ct = 0.0, coll = 0.0, mu = 0.0, zg = 0.0;
+  warm_start warm = {0, 0, NULL, {0.0, 0.0, 0.0}};
+  char **fail = NULL;
+  int n_fail = 0;
   int n_rpm = 0, multi = 0, modes = 0;
   const char *method = NULL, *plot = NULL;
   const int rct = ab_cli_opt_double(ctx, a, "ct", &ct), rco = ab_cli_opt_double(ctx, a, "collective", &coll);
@@ -115,15 +143,37 @@ int ab_cli_stability(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
   }
   AB_ALLOC(res, n_rpm);
   AB_ALLOC(coll_used, n_rpm);
+  AB_ALLOC(fail, n_rpm);
   for (int i = 0; i < n_rpm; i++) {
-    AB_TRY(point(ctx, model, modes, rpm[i] * 2.0 * AB_PI / 60.0, mu, trim, ct, coll, &so, &coll_used[i], &res[i]));
-    if (!c->quiet && n_rpm > 1) fprintf(stderr, "stability: %d / %d (%.4g rpm)\n", i + 1, n_rpm, rpm[i]);
+    /* from the previous point's periodic state, else (and after a failure from it) from rest; a point that fails
+     * both ways is reported and the sweep goes on */
+    const double om = rpm[i] * 2.0 * AB_PI / 60.0;
+    ab_status ps = point(ctx, model, modes, om, mu, trim, ct, coll, &so, &warm, &coll_used[i], &res[i]);
+    if (ps != AB_OK && warm.have) {
+      ab_ctx_clear(ctx);
+      warm.have = 0;
+      ps = point(ctx, model, modes, om, mu, trim, ct, coll, &so, &warm, &coll_used[i], &res[i]);
+    }
+    if (ps != AB_OK) {
+      if (ps != AB_E_NO_CONVERGENCE && ps != AB_E_DIVERGED && ps != AB_E_NUMERIC) AB_TRY(ps);
+      char buf[1024] = "";
+      if (ab_ctx_error_count(ctx) > 0) snprintf(buf, sizeof buf, "%s", ab_ctx_error_get(ctx, 0)->msg);
+      AB_ALLOC(fail[i], strlen(buf) + 1);
+      memcpy(fail[i], buf, strlen(buf) + 1);
+      n_fail++;
+      ab_ctx_clear(ctx);
+      warm.have = 0;
+      AB_ALLOC(res[i], 1); /* an empty result for the failed point */
+      res[i]->n = 0;
+    }
+    if (!c->quiet && n_rpm > 1)
+      fprintf(stderr, "stability: %d / %d (%.4g rpm)%s\n", i + 1, n_rpm, rpm[i], fail[i] ? " failed" : "");
   }
   /* the least stable mode over all points */
-  int li = 0, lj = 0;
+  int li = -1, lj = 0;
   for (int i = 0; i < n_rpm; i++)
     for (int j = 0; j < res[i]->n; j++)
-      if (res[i]->modes[j].real > res[li]->modes[lj].real) li = i, lj = j;
+      if (li < 0 || res[i]->modes[j].real > res[li]->modes[lj].real) li = i, lj = j;
   if (plot && rp) {
     /* real part and frequency versus rotor speed: each mode followed from speed to speed by its signature
      * (participation by blade mode, harmonic and inflow) and frequency, the legend naming it at the first speed */
@@ -233,6 +283,7 @@ int ab_cli_stability(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
       cJSON_AddNumberToObject(p, "rpm", rpm[i]);
       cJSON_AddNumberToObject(p, "mu", mu);
       cJSON_AddStringToObject(p, "method", ab_coupling_stab_method_name(res[i]->method));
+      if (fail[i]) cJSON_AddStringToObject(p, "error", fail[i]);
       cJSON_AddNumberToObject(p, "collective", coll_used[i] / AB_DEG);
       for (int k = 0; k < res[i]->n; k++) {
         const ab_coupling_stab_mode *m = &res[i]->modes[k];
@@ -252,7 +303,7 @@ int ab_cli_stability(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
       cJSON_AddItemToArray(pts, p);
     }
     cJSON_AddItemToObject(j, "points", pts);
-    if (res[li]->n > 0) {
+    if (li >= 0) {
       cJSON_AddNumberToObject(ls, "rpm", rpm[li]);
       cJSON_AddStringToObject(ls, "label", res[li]->modes[lj].label);
       cJSON_AddNumberToObject(ls, "real", res[li]->modes[lj].real);
@@ -263,6 +314,10 @@ int ab_cli_stability(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
     for (int i = 0; i < n_rpm; i++) {
       printf("%s: %.4g rpm (%.4g rad/s), mu %.3g, collective %.4f deg, %s\n", path, rpm[i], rpm[i] * 2.0 * AB_PI / 60.0,
              mu, coll_used[i] / AB_DEG, ab_coupling_stab_method_name(res[i]->method));
+      if (fail[i]) {
+        printf("  FAILED: %s\n", fail[i]);
+        continue;
+      }
       printf("  %-28s %-5s %-8s %10s %9s %12s %9s\n", "mode", "blade", "frame", "freq [Hz]", "per rev", "real [1/s]",
              "zeta");
       for (int k = 0; k < res[i]->n; k++) {
@@ -271,11 +326,19 @@ int ab_cli_stability(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
                m->per_rev, m->real, m->damping_ratio, m->unstable ? "  UNSTABLE" : "");
       }
     }
-    if (res[li]->n > 0)
+    if (li >= 0)
       printf("least stable: %s at %.4g rpm, real part %.5g 1/s%s\n", res[li]->modes[lj].label, rpm[li],
              res[li]->modes[lj].real, res[li]->modes[lj].real > 0.0 ? " (unstable)" : "");
   }
+  /* points without an answer make the run a numerical failure, after the others were shown */
+  AB_CHECK(n_fail == 0, AB_E_NO_CONVERGENCE,
+           "stability: %d of %d rotor speeds have no periodic state to linearise about (listed with their errors)",
+           n_fail, n_rpm);
 cleanup:
+  if (fail)
+    for (int i = 0; i < n_rpm; i++) ab_free(fail[i]);
+  ab_free(fail);
+  ab_free(warm.y);
   if (res)
     for (int i = 0; i < n_rpm; i++) ab_coupling_stab_result_destroy(&res[i]);
   ab_free(res);

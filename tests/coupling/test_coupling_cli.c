@@ -284,6 +284,22 @@ int main(void) {
                   worst350, cJSON_IsString(lab) ? lab->valuestring : "?", ls ? num(ls, "real") : NAN);
   }
   cJSON_Delete(j);
+  /* a sweep deep into the flutter: each point starts from the previous one's periodic state (from rest the unstable,
+   * stalled equilibrium at 750 rpm is not found); every point answers */
+  snprintf(cmd, sizeof cmd,
+           "%s stability %s/../tests/coupling/data/ghm_aft_cg.yaml --collective 8 --rpm 300:750:10 --modes 4 --json",
+           AB_CLI, AB_EXAMPLES_DIR);
+  rc = run(cmd, out, sizeof out, err, sizeof err);
+  j = cJSON_Parse(out);
+  {
+    int answered = 0;
+    const cJSON *p, *pts = j ? cJSON_GetObjectItemCaseSensitive(j, "points") : NULL;
+    cJSON_ArrayForEach(p, pts) answered += !cJSON_GetObjectItemCaseSensitive(p, "error") &&
+                                           cJSON_GetArraySize(cJSON_GetObjectItemCaseSensitive(p, "modes")) > 0;
+    AB_TEST_CHECK(rc == 0 && answered == 10, "flutter sweep 300-750 rpm: %d of 10 points answered (%d, %.200s)",
+                  answered, rc, err);
+  }
+  cJSON_Delete(j);
   snprintf(cmd, sizeof cmd, "%s stability %s/ghm.yaml --mu 0.2 --method eigen", AB_CLI, AB_EXAMPLES_DIR);
   rc = run(cmd, out, sizeof out, err, sizeof err);
   AB_TEST_CHECK(rc == 1 && strstr(err, "the eigen method needs an axisymmetric rotor"),
