@@ -215,7 +215,8 @@ int ab_cli_fan(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
     for (int i = 0; i < np; i++) {
       cJSON *p = cJSON_CreateObject(), *ms = cJSON_CreateArray();
       /* the point's own labels (as `modes` at this speed); each mode also names its branch */
-      int order[256], kind[256], no = nb < 256 ? nb : 256;
+      int order[256], no = nb < 256 ? nb : 256;
+      ab_beam_kind kind[256];
       char lab[256][8];
       ab_cli_point_labels(no, sw->omega + (size_t)i * nb, sw->energy + (size_t)i * nb * AB_BEAM_NKIND, order, kind,
                           lab);

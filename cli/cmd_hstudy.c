@@ -248,7 +248,8 @@ int ab_cli_hstudy(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
       cJSON *cs = cJSON_CreateObject(), *ms = cJSON_CreateArray();
       cJSON_AddNumberToObject(cs, "H", H[i]);
       /* the case's own labels in increasing frequency (as `modes` at this H); each mode also names its branch */
-      int order[256], kind[256];
+      int order[256];
+      ab_beam_kind kind[256];
       char lab[256][8];
       const int no = nb < 256 ? nb : 256;
       ab_cli_point_labels(no, sw->omega + (size_t)i * nb, sw->energy + (size_t)i * nb * AB_BEAM_NKIND, order, kind,

@@ -265,9 +265,8 @@ cleanup:
   return st;
 }
 
-void ab_cli_point_labels(int nb, const double *omega, const double *energy, int *order, int *kind, char (*label)[8]) {
-  static const char letter[AB_BEAM_NKIND] = {'A', 'L', 'F', 'T'}; /* AB_BEAM_KIND_* order, as ab_modal_classify */
-  int count[AB_BEAM_NKIND] = {0};
+void ab_cli_point_labels(int nb, const double *omega, const double *energy, int *order, ab_beam_kind *kind,
+                         char (*label)[8]) {
   for (int b = 0; b < nb; b++) order[b] = b;
   for (int x = 1; x < nb; x++) /* insertion sort by frequency */
     for (int y = x; y > 0 && omega[order[y]] < omega[order[y - 1]]; y--) {
@@ -275,13 +274,5 @@ void ab_cli_point_labels(int nb, const double *omega, const double *energy, int 
       order[y] = order[y - 1];
       order[y - 1] = t;
     }
-  for (int k = 0; k < nb; k++) {
-    const int b = order[k];
-    const double *e = energy + (size_t)b * AB_BEAM_NKIND;
-    int kb = 0;
-    for (int c = 1; c < AB_BEAM_NKIND; c++)
-      if (e[c] > e[kb]) kb = c;
-    kind[b] = kb;
-    snprintf(label[b], 8, "%d%c", ++count[kb] % 100000, letter[kb]);
-  }
+  ab_modal_label_modes(nb, order, energy, kind, NULL, label);
 }

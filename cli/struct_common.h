@@ -32,11 +32,12 @@ void *ab_cli_factors_json(const ab_input_model *m);
 /* ab_cli_json_print for a command on a model: adds, unless the command set them, "stiffness_factor" (the model's H)
  * and "factors" (ab_cli_factors_json), then the provenance. */
 void ab_cli_json_print_model(const ab_cli_common *c, const char *path, const ab_input_model *m, void *cjson_object);
-/* The labels of one sweep point by the rule of ab_modal_classify (the dominant energy kind, numbered in increasing
- * frequency within it), so that fan and hstudy name a mode as `modes` does at the same speed and H: for nb branches
- * with frequencies omega[b] and energy fractions energy[b * AB_BEAM_NKIND ..], order (out) the branches by frequency,
- * kind[b] and label[b] (out). */
-void ab_cli_point_labels(int nb, const double *omega, const double *energy, int *order, int *kind, char (*label)[8]);
+/* The labels of one sweep point by the rule of ab_modal_classify (ab_modal_label_modes: the dominant energy kind,
+ * numbered in increasing frequency within it), so that fan and hstudy name a mode as `modes` does at the same speed and
+ * H: for nb branches with frequencies omega[b] and energy fractions energy[b * AB_BEAM_NKIND ..], order (out) the
+ * branches by frequency, kind[b] and label[b] (out). */
+void ab_cli_point_labels(int nb, const double *omega, const double *energy, int *order, ab_beam_kind *kind,
+                         char (*label)[8]);
 /* One mode as a cJSON object (docs/cli.md "modes" entry); energy has AB_BEAM_NKIND fractions; residual < 0 omitted. */
 void *ab_cli_mode_json(int n, const char *label, int kind, double omega, double zeta, const double *energy,
                        double Omega, double residual);

@@ -102,6 +102,11 @@ ab_status ab_modal_solve(ab_ctx *ctx, const ab_fem_matrix *K, const ab_fem_matri
 
 /* Energy fractions, dominant kind, order and labels from the DOF kinds (beam). Modes must be sorted. */
 ab_status ab_modal_classify(ab_ctx *ctx, ab_modal_result *res, const ab_fem_matrix *M, const ab_beam_kind *dof_kind);
+/* The labelling rule of ab_modal_classify on given energy fractions: n modes visited in the order order[0..n-1]
+ * (increasing frequency), mode j's kind the dominant fraction of energy[j * AB_BEAM_NKIND ..], numbered within its
+ * kind ("1F", "2L", ...). kind, ord (may be NULL) and label are indexed by mode. */
+void ab_modal_label_modes(int n, const int *order, const double *energy, ab_beam_kind *kind, int *ord,
+                          char (*label)[8]);
 
 /* Zero-frequency modes of res (solved at H, omega for model's beam; modal/check.c): for a clamped root a singular
  * stiffness, AB_E_SINGULAR located at the section table ("the stiffness is singular: mode N (label) has zero

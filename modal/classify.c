@@ -146,7 +146,6 @@ static void split_cluster(ab_modal_result *res, const ab_fem_matrix *M, const ab
 
 ab_status ab_modal_classify(ab_ctx *ctx, ab_modal_result *res, const ab_fem_matrix *M, const ab_beam_kind *dof_kind) {
   ab_status st = AB_OK;
-  int count[AB_BEAM_NKIND] = {0};
   const int *cp, *ri;
   const double *v;
   int n;
@@ -178,9 +177,8 @@ ab_status ab_modal_classify(ab_ctx *ctx, ab_modal_result *res, const ab_fem_matr
   ab_fem_matrix_csc(M, &cp, &ri, &v);
   for (int j = 0; j < res->n; j++) {
     const double *x = res->shape + (size_t)j * n;
-    double E[AB_BEAM_NKIND] = {0}, tot = 0, best = -1;
+    double E[AB_BEAM_NKIND] = {0}, tot = 0;
     double *frac = res->energy + (size_t)j * AB_BEAM_NKIND;
-    int kb = 0;
     for (int c = 0; c < n; c++) {
       ab_beam_kind kc = dof_kind[c];
       for (int p = cp[c]; p < cp[c + 1]; p++)
@@ -190,16 +188,27 @@ ab_status ab_modal_classify(ab_ctx *ctx, ab_modal_result *res, const ab_fem_matr
       if (E[k] < 0) E[k] = 0; /* rounding only: M_kk is positive semi-definite */
       tot += E[k];
     }
-    for (int k = 0; k < AB_BEAM_NKIND; k++) {
-      frac[k] = tot > 0 ? E[k] / tot : 0.0;
-      if (frac[k] > best) best = frac[k], kb = k;
-    }
-    res->kind[j] = (ab_beam_kind)kb;
-    res->order[j] = ++count[kb];
-    snprintf(res->label[j], sizeof res->label[j], "%u%c", (unsigned)res->order[j] % 1000000u, kind_letter[kb]);
+    for (int k = 0; k < AB_BEAM_NKIND; k++) frac[k] = tot > 0 ? E[k] / tot : 0.0;
   }
+  ab_modal_label_modes(res->n, NULL, res->energy, res->kind, res->order, res->label);
 cleanup:
   return st;
+}
+
+void ab_modal_label_modes(int n, const int *order, const double *energy, ab_beam_kind *kind, int *ord,
+                          char (*label)[8]) {
+  int count[AB_BEAM_NKIND] = {0};
+  for (int k = 0; k < n; k++) {
+    const int j = order ? order[k] : k;
+    const double *frac = energy + (size_t)j * AB_BEAM_NKIND;
+    int kb = 0;
+    for (int c = 1; c < AB_BEAM_NKIND; c++)
+      if (frac[c] > frac[kb]) kb = c;
+    kind[j] = (ab_beam_kind)kb;
+    const int o = ++count[kb];
+    if (ord) ord[j] = o;
+    snprintf(label[j], 8, "%u%c", (unsigned)o % 1000000u, kind_letter[kb]);
+  }
 }
 
 double ab_modal_mac(int n, const double *a, const double *b, const ab_fem_matrix *M) {
