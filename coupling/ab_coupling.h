@@ -37,10 +37,11 @@ extern "C" {
 
 /* Time integrators.
  *   ETD     (default, also what AUTO means) exponential Adams-Bashforth of order 4: per blade the linear structural
- *           system (modal mass, stiffness, damping and Coriolis at the current Omega and H) is propagated exactly by
+ *           system (modal mass, stiffness, damping and Coriolis at the current Omega and H, with the blade's
+ *           azimuth-averaged aerodynamic stiffness and damping) is propagated exactly by
  *           its matrix exponential, the aerodynamic and hub forcing by the cubic through its last four values;
  *           one evaluation per step, stable for every kept mode whatever its frequency (coupling/README.md,
- *           docs/theory.md). The inflow states, which have no linear part there, take the AB4 weights. History
+ *           docs/theory.md). The dynamic inflow's linear part is propagated exponentially the same way. History
  *           started by ETDRK4 steps.
  *   ETDRK4  the exponential Runge-Kutta scheme of Cox & Matthews (J. Comput. Phys. 176, 2002): order 4, one-step,
  *           4 evaluations per step; the starter of ETD and the map of the periodic shooting.

@@ -26,14 +26,12 @@ struct ab_coupling_rotor {
   int nN;
   double *etd_X, *etd_E, *etd_E2;            /* m x m: h A (work), e^{hA}, e^{hA/2} */
   double *etd_phi;                           /* 4 m x n: phi_k(hA) Bt, k = 1..4 */
-  double *etd_W;                             /* 4 m x n: ETD-AB4 weights of g_n .. g_{n-3} */
   double *etd_F1, *etd_F2, *etd_F3, *etd_P2; /* m x n: ETDRK4 weights; (h/2) phi1(hA/2) Bt */
   /* the dynamic inflow's linear part Jx = d x' / d x (ni x ni, at the set-up point) and its exponential weights
    * (ex_on: PH / PHe; Re V diag(w(h lambda)) V^-1 from its eigenvalues): ex_E, ex_E2, ex_P2, ex_F1..3, ex_W (4) */
   int ex_on;
   double *Jx, *ex_E, *ex_E2, *ex_P2, *ex_F1, *ex_F2, *ex_F3, *ex_W;
   double *etd_EW, *etd_V; /* m x 3m: [e^{hA} W_0 W_1 W_2 W_3]; 3m x nb: its operands (ETD-AB4 step) */
-  double etd_beta[4];     /* AB4 weights (times h) of the inflow derivatives */
   double *etd_work;       /* ab_coupling_etd_work_size(n) */
   int *etd_ipiv;
   int etd_ok;            /* the weights are those of the current dt, Omega and H */

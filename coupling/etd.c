@@ -140,21 +140,17 @@ int ab_coupling_etd_build(ab_coupling_rotor *r) {
       X[(n + i) + (size_t)(n + j) * m] = h * (r->A22[i + (size_t)j * n] + r->Jaqd[i + (size_t)j * n]);
     }
   if (phi_blocks(r, m, X, n, 4, r->etd_E, phi)) return 1;
-  /* ETD-AB4: W_j = h sum_m lagrange[j][m] m! phi_{m+1} Bt; inflow (A = 0, phi_k = 1/k!): beta_j = sum lagrange / (m+1)
-   */
+  /* ETD-AB4: [e^{hA} W_0 .. W_3], W_j = h sum_m lagrange[j][m] m! phi_{m+1} Bt */
   static const double fact[4] = {1.0, 1.0, 2.0, 6.0};
+  memcpy(r->etd_EW, r->etd_E, mm2 * sizeof *r->etd_EW);
   for (int j = 0; j < 4; j++) {
-    double *W = r->etd_W + (size_t)j * mn, bj = 0.0;
+    double *W = r->etd_EW + mm2 + (size_t)j * mn;
     for (size_t k = 0; k < mn; k++) {
       double s = 0.0;
       for (int p = 0; p < 4; p++) s += lagrange[j][p] * fact[p] * phi[p][k];
       W[k] = h * s;
     }
-    for (int p = 0; p < 4; p++) bj += lagrange[j][p] / (p + 1.0);
-    r->etd_beta[j] = h * bj;
   }
-  memcpy(r->etd_EW, r->etd_E, mm2 * sizeof *r->etd_EW);
-  memcpy(r->etd_EW + mm2, r->etd_W, 4 * mn * sizeof *r->etd_EW);
   /* ETDRK4 (Cox & Matthews 2002, eq 26): f1 = phi1 - 3 phi2 + 4 phi3, f2 = phi2 - 2 phi3, f3 = -phi2 + 4 phi3 */
   for (size_t k = 0; k < mn; k++) {
     r->etd_F1[k] = h * (phi[0][k] - 3.0 * phi[1][k] + 4.0 * phi[2][k]);

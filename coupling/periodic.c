@@ -371,8 +371,7 @@ static ab_status newton(ab_ctx *ctx, ab_coupling_rotor *r, const ab_coupling_per
   }
   *ok = res <= o->tol;
 fail:
-  memcpy(r->sh_best, y0, (size_t)ny * sizeof *y0);
-  ab_coupling_rotor_state_set(r, r->sh_best);
+  ab_coupling_rotor_state_set(r, y0);
   rev->revs += (shots + frac - 1) / frac;
   rev->change = res;
 cleanup:

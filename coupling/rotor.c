@@ -55,7 +55,6 @@ void ab_coupling_rotor_destroy(ab_coupling_rotor **rotor) {
   ab_free(r->etd_E);
   ab_free(r->etd_E2);
   ab_free(r->etd_phi);
-  ab_free(r->etd_W);
   ab_free(r->etd_F1);
   ab_free(r->etd_F2);
   ab_free(r->etd_F3);
@@ -626,7 +625,6 @@ ab_status ab_coupling_rotor_create(ab_ctx *ctx, const ab_input_model *model, con
     AB_ALLOC(r->etd_E, m * m);
     AB_ALLOC(r->etd_E2, m * m);
     AB_ALLOC(r->etd_phi, 4 * mn);
-    AB_ALLOC(r->etd_W, 4 * mn);
     AB_ALLOC(r->etd_F1, mn);
     AB_ALLOC(r->etd_F2, mn);
     AB_ALLOC(r->etd_F3, mn);
@@ -936,7 +934,6 @@ ab_status ab_coupling_inflow_steady(ab_ctx *ctx, ab_coupling_rotor *r, double ct
   return ab_aero_inflow_steady_loads(ctx, r->inflow, &fl, ct, cmx, cmy, x, NULL);
 }
 
-
 ab_status ab_coupling_rotor_init(ab_ctx *ctx, ab_coupling_rotor *r, double psi0, int inflow_from_momentum) {
   ab_status st = AB_OK;
   for (int i = 0; i < r->ny; i++) r->y[i] = 0.0;
@@ -1076,11 +1073,12 @@ static void ex_combine(const ab_coupling_rotor *r, const double *E, const double
     }
 }
 
-/* out = per blade E z_b + sum_k c_k W_k g_b^(k) (E: m x m, W_k: m x n), inflow x + sum_k bi_k x'^(k), from the
+/* out = per blade E z_b + sum_k c_k W_k g_b^(k) (E: m x m, W_k: m x n), dynamic inflow Ex x + sum_k c_k Wx_k N_x^(k)
+ * (ex_combine; without one the inflow states are copied: none, or the algebraic uniform inflow, x' = 0), from the
  * forcings Nk[k] (gather_N layout); out must not alias z. */
 static void etd_combine(const ab_coupling_rotor *r, const double *E, const double *z, int nt, const double *const *W,
-                        const double *c, const double *const *Nk, const double *bi, const double *Ex,
-                        const double *const *Wx, double *out) {
+                        const double *c, const double *const *Nk, const double *Ex, const double *const *Wx,
+                        double *out) {
   const int n = r->n, m = 2 * n;
   for (int b = 0; b < r->nb; b++) {
     const double *zb = z + (size_t)b * (size_t)m;
@@ -1099,15 +1097,10 @@ static void etd_combine(const ab_coupling_rotor *r, const double *E, const doubl
     }
   }
   const int nq = n * r->nb;
-  if (r->ex_on) {
+  if (r->ex_on)
     ex_combine(r, Ex, z + 2 * nq, nt, Wx, c, Nk, out + 2 * nq);
-    return;
-  }
-  for (int i = 0; i < r->ni; i++) {
-    double x = z[2 * nq + i];
-    for (int k = 0; k < nt; k++) x += bi[k] * Nk[k][nq + i];
-    out[2 * nq + i] = x;
-  }
+  else
+    memcpy(out + 2 * nq, z + 2 * nq, (size_t)r->ni * sizeof *out);
 }
 
 /* One step of the exponential integrators: ETD-AB4 when its history is complete, else ETDRK4 (its starter). */
@@ -1144,11 +1137,8 @@ static ab_status step_etd(ab_ctx *ctx, ab_coupling_rotor *r) {
       const double one[4] = {1.0, 1.0, 1.0, 1.0}, *Nk[4] = {r->fh[0], r->fh[1], r->fh[2], r->fh[3]};
       ex_combine(r, r->ex_E, y + 2 * nq, 4, Wx, one, Nk, yt + 2 * nq);
     } else {
-      for (int i = 0; i < r->ni; i++) {
-        double x = y[2 * nq + i];
-        for (int k = 0; k < 4; k++) x += r->etd_beta[k] * r->fh[k][nq + i];
-        yt[2 * nq + i] = x;
-      }
+      /* no dynamic inflow: none, or the uniform one (algebraic, x' = 0 here, updated after the step) */
+      memcpy(yt + 2 * nq, y + 2 * nq, (size_t)r->ni * sizeof *yt);
     }
     AB_TRY(check_state(ctx, r, yt));
     if (r->inflow_uniform) {
@@ -1167,33 +1157,33 @@ static ab_status step_etd(ab_ctx *ctx, ab_coupling_rotor *r) {
     /* ETDRK4 (Cox & Matthews 2002, eqs 26): a = E2 u + P2 N_u, b = E2 u + P2 N_a, c = E2 a + P2 (2 N_b - N_u),
      * u+ = E u + F1 N_u + 2 F2 (N_a + N_b) + F3 N_c; the inflow states (no linear part) take classical RK4 */
     double **N = r->etd_N;
-    const double one = 1.0, hh = 0.5 * h;
+    const double one = 1.0;
     AB_TRY(eval_current(ctx, r));
     gather_N(r, y, r->k1, N[0]);
     {
       const double *W[1] = {r->etd_P2}, *Nk[1] = {N[0]}, *Wx[1] = {r->ex_P2};
-      etd_combine(r, r->etd_E2, y, 1, W, &one, Nk, &hh, r->ex_E2, Wx, r->ya);
+      etd_combine(r, r->etd_E2, y, 1, W, &one, Nk, r->ex_E2, Wx, r->ya);
     }
     AB_TRY(ab_coupling_rhs(ctx, r, psi + 0.5 * dp, r->ya, r->k2));
     gather_N(r, r->ya, r->k2, N[1]);
     {
       const double *W[1] = {r->etd_P2}, *Nk[1] = {N[1]}, *Wx[1] = {r->ex_P2};
-      etd_combine(r, r->etd_E2, y, 1, W, &one, Nk, &hh, r->ex_E2, Wx, yt);
+      etd_combine(r, r->etd_E2, y, 1, W, &one, Nk, r->ex_E2, Wx, yt);
     }
     AB_TRY(ab_coupling_rhs(ctx, r, psi + 0.5 * dp, yt, r->k3));
     gather_N(r, yt, r->k3, N[2]);
     {
       const double *W[2] = {r->etd_P2, r->etd_P2}, *Nk[2] = {N[2], N[0]}, *Wx[2] = {r->ex_P2, r->ex_P2};
-      const double c[2] = {2.0, -1.0}, bi[2] = {2.0 * hh, -hh};
-      etd_combine(r, r->etd_E2, r->ya, 2, W, c, Nk, bi, r->ex_E2, Wx, yt);
+      const double c[2] = {2.0, -1.0};
+      etd_combine(r, r->etd_E2, r->ya, 2, W, c, Nk, r->ex_E2, Wx, yt);
     }
     AB_TRY(ab_coupling_rhs(ctx, r, psi + dp, yt, r->k4));
     gather_N(r, yt, r->k4, N[3]);
     {
       const double *W[4] = {r->etd_F1, r->etd_F2, r->etd_F2, r->etd_F3}, *Nk[4] = {N[0], N[1], N[2], N[3]};
       const double *Wx[4] = {r->ex_F1, r->ex_F2, r->ex_F2, r->ex_F3};
-      const double c[4] = {1.0, 2.0, 2.0, 1.0}, bi[4] = {h / 6.0, h / 3.0, h / 3.0, h / 6.0};
-      etd_combine(r, r->etd_E, y, 4, W, c, Nk, bi, r->ex_E, Wx, yt);
+      const double c[4] = {1.0, 2.0, 2.0, 1.0};
+      etd_combine(r, r->etd_E, y, 4, W, c, Nk, r->ex_E, Wx, yt);
     }
     AB_TRY(check_state(ctx, r, yt));
     if (ab) {
