@@ -131,42 +131,57 @@ static ab_status model_a(ab_ctx *ctx, const char *file, int n_modes, ab_input_mo
   return st;
 }
 
+/* The model A files of the trim tests: 2 modes undamped and with 2 % damping, 4 and 6 modes */
+static const char *const model_a_files[4] = {DATA_DIR "/model_a.yaml", DATA_DIR "/model_a_damped.yaml",
+                                             DATA_DIR "/model_a.yaml", DATA_DIR "/model_a.yaml"};
+static const int model_a_modes[4] = {2, 2, 4, 6};
+
+/* Model A case k trimmed to CT ct at advance ratio mu (errors printed). */
+static ab_status trim_model_a(ab_ctx *ctx, int k, double ct, double mu, ab_coupling_trim_result *tr) {
+  ab_input_model *mod = NULL;
+  ab_coupling_blade *bl = NULL;
+  ab_coupling_rotor *rot = NULL;
+  ab_coupling_trim_opts to;
+  ab_status st = model_a(ctx, model_a_files[k], model_a_modes[k], &mod, &bl);
+  if (st == AB_OK) st = ab_coupling_rotor_create(ctx, mod, bl->red, NULL, &rot);
+  if (st == AB_OK) {
+    ab_coupling_rotor_set_flight(rot, mu, 0.0);
+    st = ab_coupling_rotor_init(ctx, rot, 0.0, 1);
+  }
+  ab_coupling_trim_opts_default(&to);
+  to.ct = ct;
+  if (st == AB_OK) st = ab_coupling_trim(ctx, rot, &to, tr);
+  if (st != AB_OK) print_errors(ctx);
+  ab_coupling_rotor_destroy(&rot);
+  ab_coupling_blade_destroy(&bl);
+  ab_input_model_destroy(&mod);
+  return st;
+}
+
 /* Model A hover trim to CT 0.005 with 2 (undamped, 2 % damped), 4 and 6 kept modes: blade-element momentum theory of
  * the rigid, centrally hinged blade (linear lift, uniform inflow, no tip loss; Johnson, Helicopter Theory, 1980,
  * sec. 2.4 and 5.4): theta_0 = 6 CT / (sigma a) + (3/2) sqrt(CT / 2), beta_0 = gamma (theta_0 / 8 - lambda / 6) with
  * nu = 1. The 40-station midpoint quadrature of the blade element and the discrete azimuth leave ~0.2 % on
  * theta_0: 1 % and 2 % (issue acceptance) */
 static void test_model_a_trim(ab_ctx *ctx) {
-  static const char *files[4] = {DATA_DIR "/model_a.yaml", DATA_DIR "/model_a_damped.yaml", DATA_DIR "/model_a.yaml",
-                                 DATA_DIR "/model_a.yaml"};
-  static const int nm[4] = {2, 2, 4, 6};
+  const int *nm = model_a_modes;
   double theta2 = 0.0;
   const double ct = 0.005, R = 5.0, c = 0.3, a = 5.73, rho = 1.225, m = 8.0, Nb = 4.0;
   const double sigma = Nb * c / (AB_PI * R), lam = sqrt(ct / 2.0), Ib = m * R * R * R / 3.0;
   const double gamma = rho * a * c * R * R * R * R / Ib;
   const double theta_cf = 6.0 * ct / (sigma * a) + 1.5 * lam, beta_cf = gamma * (theta_cf / 8.0 - lam / 6.0);
   for (int k = 0; k < 4; k++) {
-    ab_input_model *mod = NULL;
-    ab_coupling_blade *bl = NULL;
-    ab_coupling_rotor *rot = NULL;
-    ab_coupling_trim_opts to;
     ab_coupling_trim_result tr;
-    ab_status st = model_a(ctx, files[k], nm[k], &mod, &bl);
-    if (st == AB_OK) st = ab_coupling_rotor_create(ctx, mod, bl->red, NULL, &rot);
-    if (st == AB_OK) st = ab_coupling_rotor_init(ctx, rot, 0.0, 1);
-    ab_coupling_trim_opts_default(&to);
-    to.ct = ct;
-    if (st == AB_OK) st = ab_coupling_trim(ctx, rot, &to, &tr);
+    const ab_status st = trim_model_a(ctx, k, ct, 0.0, &tr);
     AB_TEST_CHECK(st == AB_OK, "model A, %d modes%s: hover trim (%s)", nm[k], k == 1 ? ", 2 %% damping" : "",
                   ab_status_name(st));
     if (st == AB_OK) {
       const double th = tr.controls.collective, b0 = tr.rev.beta0;
       printf(
           "model A, %d modes%s: theta_0 %.5f deg (closed form %.5f, %+.3f %%), beta_0 %.5f deg (closed form %.5f, "
-          "%+.3f %%), %d iterations, %s\n",
+          "%+.3f %%), %d iterations\n",
           nm[k], k == 1 ? " (2 % damping)" : "", th / AB_DEG, theta_cf / AB_DEG, 100.0 * (th / theta_cf - 1.0),
-          b0 / AB_DEG, beta_cf / AB_DEG, 100.0 * (b0 / beta_cf - 1.0), tr.iterations,
-          ab_coupling_integrator_name(ab_coupling_rotor_integrator(rot)));
+          b0 / AB_DEG, beta_cf / AB_DEG, 100.0 * (b0 / beta_cf - 1.0), tr.iterations);
       AB_TEST_CHECK(fabs((th) - (theta_cf)) <= (0.01) * fabs(theta_cf),
                     "model A, %d modes: collective vs blade-element momentum theory: %.10g vs %.10g", nm[k],
                     (double)(th), (double)(theta_cf));
@@ -178,12 +193,7 @@ static void test_model_a_trim(ab_ctx *ctx) {
         AB_TEST_CHECK(fabs((th) - (theta2)) <= (0.002) * fabs(theta2),
                       "model A: %d-mode collective = 2-mode collective within 0.2 %%: %.10g vs %.10g", nm[k],
                       (double)(th), (double)(theta2));
-    } else {
-      print_errors(ctx);
     }
-    ab_coupling_rotor_destroy(&rot);
-    ab_coupling_blade_destroy(&bl);
-    ab_input_model_destroy(&mod);
   }
 }
 
@@ -196,9 +206,7 @@ static void test_model_a_trim(ab_ctx *ctx) {
  * quadrature, the physical reverse-flow lift and the exact inflow angles against the small-angle forms; hover:
  * -0.2 %): tolerances 1.5 %, 2 % (1 %), 4 % (3 %). */
 static void test_model_a_forward(ab_ctx *ctx) {
-  static const char *files[4] = {DATA_DIR "/model_a.yaml", DATA_DIR "/model_a_damped.yaml", DATA_DIR "/model_a.yaml",
-                                 DATA_DIR "/model_a.yaml"};
-  static const int nm[4] = {2, 2, 4, 6};
+  const int *nm = model_a_modes;
   const double ct = 0.005, mu = 0.2, R = 5.0, c = 0.3, a = 5.73, rho = 1.225, m = 8.0;
   const double sigma = 4.0 * c / (AB_PI * R), gamma = rho * a * c * pow(R, 4) / (m * pow(R, 3) / 3.0);
   double lam = 0.01;
@@ -211,20 +219,8 @@ static void test_model_a_forward(ab_ctx *ctx) {
   const double b0 = gamma * (th0 * (1.0 + mu * mu) / 8.0 + mu * th1s / 6.0 - lam / 6.0);
   const double th1c = 4.0 / 3.0 * mu * b0 / (1.0 + mu * mu / 2.0);
   for (int k = 0; k < 4; k++) {
-    ab_input_model *mod = NULL;
-    ab_coupling_blade *bl = NULL;
-    ab_coupling_rotor *rot = NULL;
-    ab_coupling_trim_opts to;
     ab_coupling_trim_result tr;
-    ab_status st = model_a(ctx, files[k], nm[k], &mod, &bl);
-    if (st == AB_OK) st = ab_coupling_rotor_create(ctx, mod, bl->red, NULL, &rot);
-    if (st == AB_OK) {
-      ab_coupling_rotor_set_flight(rot, mu, 0.0);
-      st = ab_coupling_rotor_init(ctx, rot, 0.0, 1);
-    }
-    ab_coupling_trim_opts_default(&to);
-    to.ct = ct;
-    if (st == AB_OK) st = ab_coupling_trim(ctx, rot, &to, &tr);
+    const ab_status st = trim_model_a(ctx, k, ct, mu, &tr);
     AB_TEST_CHECK(st == AB_OK, "model A, %d modes%s: wind-tunnel trim at mu 0.2 (%s)", nm[k], k == 1 ? ", damped" : "",
                   ab_status_name(st));
     if (st == AB_OK) {
@@ -247,12 +243,7 @@ static void test_model_a_forward(ab_ctx *ctx) {
       AB_TEST_CHECK(fabs(x->cyclic_c / th1c - 1.0) <= 0.04 && fabs(x->cyclic_c / c_own - 1.0) <= 0.03,
                     "model A %d modes mu 0.2: theta_1c %.5f vs %.5f (closed form), %.5f (at its controls)", nm[k],
                     x->cyclic_c, th1c, c_own);
-    } else {
-      print_errors(ctx);
     }
-    ab_coupling_rotor_destroy(&rot);
-    ab_coupling_blade_destroy(&bl);
-    ab_input_model_destroy(&mod);
   }
 }
 
