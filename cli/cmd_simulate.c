@@ -68,7 +68,7 @@ int ab_cli_simulate(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
   ab_coupling_rotor *rot = NULL;
   ab_coupling_opts o;
   ab_coupling_sim_summary sum;
-  double dpsi = 0.0, coll = 0.0, mu = 0.0;
+  double dpsi = 0.0, coll = 0.0, mu = 0.0, V = 0.0, alpha = 0.0, rpm = 0.0;
   int revs = 0, modes = 0;
   const char *hist = NULL, *plot = NULL;
   double *rows = NULL;
@@ -77,11 +77,13 @@ int ab_cli_simulate(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
   const int rr = ab_cli_opt_int(ctx, a, "revs", &revs), rd = ab_cli_opt_double(ctx, a, "dpsi", &dpsi);
   const int rc = ab_cli_opt_double(ctx, a, "collective", &coll), rm = ab_cli_opt_double(ctx, a, "mu", &mu);
   const int rn = ab_cli_opt_int(ctx, a, "modes", &modes);
+  const int rv = ab_cli_opt_double(ctx, a, "airspeed", &V), ra = ab_cli_opt_double(ctx, a, "alpha-disk", &alpha);
+  const int rw = ab_cli_opt_double(ctx, a, "rpm", &rpm);
   const int rh = ab_cli_opt_str(a, "history", &hist), rp = ab_cli_opt_str(a, "plot", &plot);
   const char *integ_name = NULL;
   const int ri = ab_cli_opt_str(a, "integrator", &integ_name);
   const char *path = ab_cli_positional(a, 0);
-  if (rr < 0 || rd < 0 || rc < 0 || rm < 0 || rn < 0) {
+  if (rr < 0 || rd < 0 || rc < 0 || rm < 0 || rn < 0 || rv < 0 || ra < 0 || rw < 0) {
     st = AB_E_USAGE;
     goto cleanup;
   }
@@ -91,6 +93,12 @@ int ab_cli_simulate(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
            dpsi);
   AB_CHECK(rm == 0 || mu >= 0.0, AB_E_USAGE, "simulate: --mu must be >= 0, got %g", mu);
   AB_CHECK(rn == 0 || modes >= 1, AB_E_USAGE, "simulate: --modes must be >= 1, got %d", modes);
+  AB_CHECK(rv == 0 || (isfinite(V) && V >= 0.0), AB_E_USAGE, "simulate: --airspeed must be >= 0 m/s, got %g", V);
+  AB_CHECK(!(rv && rm), AB_E_USAGE, "simulate: give the flight condition by --mu or by --airspeed, not both");
+  AB_CHECK(ra == 0 || rv, AB_E_USAGE, "simulate: --alpha-disk DEG goes with --airspeed V [m/s]");
+  AB_CHECK(ra == 0 || fabs(alpha) <= 90.0, AB_E_USAGE, "simulate: --alpha-disk must lie in [-90, 90] deg, got %g",
+           alpha);
+  AB_CHECK(rw == 0 || (isfinite(rpm) && rpm > 0.0), AB_E_USAGE, "simulate: --rpm must be > 0, got %g", rpm);
   AB_CHECK(rh == 0 || hist, AB_E_USAGE, "simulate: --history needs a FILE.csv");
   AB_CHECK(rp == 0 || plot, AB_E_USAGE, "simulate: --plot needs a FILE.png, .svg or .pdf");
   ab_coupling_opts_default(&o);
@@ -104,16 +112,29 @@ int ab_cli_simulate(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
   if (rr == 0) revs = model->simulation.revs > 0 ? model->simulation.revs : 20;
   AB_TRY(ab_coupling_blade_build(ctx, model, NULL, modes, 0.0, 0.0, &bl));
   if (rd) o.dpsi = dpsi * AB_DEG;
+  if (rw) o.omega = rpm * AB_RPM;
   AB_TRY(ab_coupling_rotor_create(ctx, model, bl->red, &o, &rot));
+  const int free_speed = model->rotor.speed_dof != AB_INPUT_SPEED_FIXED;
   {
     ab_coupling_controls ctl;
     ab_coupling_rotor_get_controls(rot, &ctl);
     if (rc) ctl.collective = coll * AB_DEG;
     ab_coupling_rotor_set_controls(rot, &ctl);
-    const double m = rm ? mu : model->operating.mu;
-    ab_coupling_rotor_set_flight(rot, m, m * tan(model->operating.shaft_tilt));
+    if (rv) { /* airspeed V at disk angle alpha (flow up through the disk positive), at the starting speed */
+      const double VR = ab_coupling_rotor_omega(rot) * model->rotor.radius;
+      ab_coupling_rotor_set_flight(rot, V * cos(alpha * AB_DEG) / VR, -V * sin(alpha * AB_DEG) / VR);
+    } else {
+      const double m = rm ? mu : model->operating.mu;
+      ab_coupling_rotor_set_flight(rot, m, m * tan(model->operating.shaft_tilt));
+    }
   }
   AB_TRY(ab_coupling_rotor_init(ctx, rot, 0.0, 1));
+  if (free_speed) {
+    /* the governor's integrator starts at the shaft torque of the starting state */
+    ab_coupling_output out;
+    AB_TRY(ab_coupling_rotor_get(ctx, rot, &out));
+    AB_TRY(ab_coupling_rotor_set_speed_free(ctx, rot, 1, fmax(0.0, -out.hub_fixed[5])));
+  }
   const char *hpath = hist ? ab_cli_out_path(c, hist, hbuf, sizeof hbuf) : NULL;
   st = ab_coupling_simulate_rows(ctx, rot, revs, hpath, plot ? &rows : NULL, &nrow, &sum);
   if (st != AB_OK && st != AB_E_DIVERGED) goto cleanup;
@@ -141,6 +162,10 @@ int ab_cli_simulate(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
     cJSON_AddNumberToObject(j, "wall_seconds", sum.wall_seconds);
     cJSON_AddNumberToObject(j, "realtime_factor", sum.realtime_factor);
     cJSON_AddBoolToObject(j, "diverged", sum.diverged);
+    if (free_speed) {
+      cJSON_AddStringToObject(j, "speed_dof", ab_input_speed_dof_name(model->rotor.speed_dof));
+      cJSON_AddNumberToObject(j, "rotor_speed_final", sum.omega_final);
+    }
     if (sum.diverged) {
       cJSON_AddNumberToObject(j, "diverged_time", sum.diverged_time);
       cJSON_AddNullToObject(j, "mean");
@@ -169,6 +194,10 @@ int ab_cli_simulate(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
            sum.dpsi / AB_DEG, sum.steps, bl->red->n, ab_coupling_integrator_name(ab_coupling_rotor_integrator(rot)));
     printf("wall %.3f s for %.3f s simulated: real-time factor %.1f\n", sum.wall_seconds, sum.sim_seconds,
            sum.realtime_factor);
+    if (free_speed)
+      printf("rotor speed (%s): %.6g rad/s (%.5g rpm) at the start, %.6g rad/s (%.5g rpm) at the end\n",
+             ab_input_speed_dof_name(model->rotor.speed_dof), ab_coupling_rotor_omega(rot),
+             ab_coupling_rotor_omega(rot) / AB_RPM, sum.omega_final, sum.omega_final / AB_RPM);
     if (sum.diverged) {
       printf("DIVERGED at t = %.4f s\n", sum.diverged_time);
     } else {

@@ -47,8 +47,11 @@ static const command commands[] = {
      "                       [--json]",
      "stiffness-factor study: frequencies versus H (H scales structural stiffness only)", 0},
     {"simulate", ab_cli_simulate,
-     "aeroblade simulate MODEL [--revs N] [--dpsi DEG] [--collective DEG] [--mu X] [--modes N] [--history FILE.csv]\n"
-     "                         [--plot FILE.png|.svg|.pdf] [--integrator etd|etdrk4|rk4|abm4|auto] [--json]",
+     "aeroblade simulate MODEL [--revs N] [--dpsi DEG] [--collective DEG] [--mu X | --airspeed V [--alpha-disk DEG]]\n"
+     "                         [--rpm X] [--modes N] [--history FILE.csv] [--plot FILE.png|.svg|.pdf]\n"
+     "                         [--integrator etd|etdrk4|rk4|abm4|auto] [--json]\n"
+     "  --airspeed: m/s, at --alpha-disk deg (flow up through the disk positive); held when the rotor speed is free\n"
+     "  --rpm: the rotor speed to start from (rotor.speed_dof free or governed: also the governor's set speed)",
      "time simulation of the modal-reduced aeroelastic rotor (history CSV, real-time factor)", 0},
     {"trim", ab_cli_trim,
      "aeroblade trim MODEL --ct X [--mu X] [--modes N] [--integrator etd|etdrk4|rk4|abm4|auto] [--json]\n"

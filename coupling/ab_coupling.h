@@ -107,8 +107,11 @@ typedef struct ab_coupling_hub {
 
 /* Outputs at the current state (ab_coupling_rotor_get). Angles rad, SI. */
 typedef struct ab_coupling_output {
-  double time; /* s since init */
-  double psi;  /* rad, azimuth of blade 0 */
+  double time;      /* s since init */
+  double psi;       /* rad, azimuth of blade 0 */
+  double omega;     /* rad/s, rotor speed */
+  double omega_dot; /* rad/s^2, its rate (free or governed speed; 0 otherwise) */
+  double q_drive;   /* N m, drive torque on the shaft (governed speed; 0 otherwise) */
   int n_blades;
   double tip_w[AB_COUPLING_MAX_BLADES], tip_v[AB_COUPLING_MAX_BLADES], tip_phi[AB_COUPLING_MAX_BLADES];
   double tip_w_dot[AB_COUPLING_MAX_BLADES], tip_v_dot[AB_COUPLING_MAX_BLADES], tip_phi_dot[AB_COUPLING_MAX_BLADES];
@@ -150,6 +153,20 @@ void ab_coupling_rotor_set_H(ab_coupling_rotor *rotor, double H);
  * scale (d/dt = Omega d/d(Omega t)) and the section velocities follow Omega at every evaluation. The modal damping
  * C~ is kept. No allocation. */
 ab_status ab_coupling_rotor_set_omega(ab_ctx *ctx, ab_coupling_rotor *rotor, double omega);
+/* The rotor speed as a degree of freedom (the model's rotor.speed_dof free or governed; docs/theory.md "Rotor
+ * speed"): on = 1 adds two states at the end of the body states, the azimuth lead over the reference azimuth (rad) and
+ * the speed change over the reference speed Omega (rad/s), both starting at 0 (n_state grows by 2: state buffers are
+ * sized after this call); I dW/dt = Q_blades + Q_drive with the blades' inertial torque from their accelerations
+ * (solved with the body's), Q_drive = 0 (free) or the governor's PI on the speed error from the feed-forward torque
+ * q_ff (N m, the integrator's start; its set speed is Omega), limited to 0 .. torque_max. Every evaluation sees the
+ * rotor speed Omega + dW (stiffening, Coriolis, section velocities, the inflow's time scale and normalisation) at the
+ * airspeed of set_flight (mu and lambda hold at Omega). on = 0 removes the states (the speed returns to Omega): the
+ * periodic solution, trim, stability and derivatives are at a fixed speed and refuse a free one (AB_E_USAGE).
+ * AB_E_USAGE for on = 1 when the model's speed_dof is fixed. No allocation. */
+ab_status ab_coupling_rotor_set_speed_free(ab_ctx *ctx, ab_coupling_rotor *rotor, int on, double q_ff);
+/* 1 while the rotor speed is a degree of freedom. */
+int ab_coupling_rotor_speed_free(const ab_coupling_rotor *rotor);
+
 /* Hold the uniform momentum inflow at its current value (1) or re-solve it after every step (0, default): the
  * linear stability models freeze it at the trim value. No effect on the dynamic inflow models. */
 void ab_coupling_rotor_freeze_inflow(ab_coupling_rotor *rotor, int frozen);
@@ -365,13 +382,17 @@ typedef struct ab_coupling_sim_summary {
   int diverged;
   double diverged_time; /* s */
   int diverged_blade;
-  ab_coupling_rev last; /* averages of the last complete revolution */
+  ab_coupling_rev last; /* averages of the last complete revolution (with a free rotor speed: of the last steps
+                           per revolution, one revolution at the reference speed) */
+  double omega_final;   /* rad/s, the rotor speed at the end */
 } ab_coupling_sim_summary;
 
-/* Simulate `revs` revolutions from the current state. history_path (may be NULL): CSV of every step,
+/* Simulate `revs` revolutions from the current state (with a free rotor speed, revs times the steps of one revolution
+ * at the reference speed). history_path (may be NULL): CSV of every step,
  * written atomically at the end (also after a divergence, up to the last good step): columns
  * time, psi, per blade tip_w/v/phi and their rates, root loads, hub loads fixed and rotating, ct, cq, cp,
- * inflow states, body dofs and rates (m, deg). On divergence returns AB_E_DIVERGED and summary->diverged = 1. */
+ * inflow states, body dofs and rates (m, deg), with a free rotor speed: omega, omega_dot, q_drive. On divergence
+ * returns AB_E_DIVERGED and summary->diverged = 1. */
 ab_status ab_coupling_simulate(ab_ctx *ctx, ab_coupling_rotor *rotor, int revs, const char *history_path,
                                ab_coupling_sim_summary *summary);
 /* As ab_coupling_simulate, and the history rows (the CSV's columns, ab_coupling_history_columns per row, one row per

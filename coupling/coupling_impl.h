@@ -7,6 +7,9 @@
 #include "coupling/ab_coupling.h"
 
 #define AB_COUPLING_RRE_MAX 12
+/* body dofs: the structural ones (x, y, pitch, roll) and the rotor speed */
+#define AB_COUPLING_MAX_Z 5
+#define AB_COUPLING_DOF_SPEED 4
 
 struct ab_coupling_rotor {
   const ab_input_model *model;
@@ -95,8 +98,17 @@ struct ab_coupling_rotor {
    * M~^-1 times the modal hub forcing of a unit acceleration of each dof, zacc the body accelerations, both of the last
    * rhs. hubx: the hub motion the blades see in the last rhs (prescribed plus body). body_lock: rhs without the
    * body's reaction (the aerodynamic Jacobian about the undeflected rotor). */
-  int nz, zoff, zdof[4], body_lock;
-  double zM[4], zK[4], zC[4], zMt[4], zh, zacc[4];
+  int nz, zoff, zdof[AB_COUPLING_MAX_Z], body_lock;
+  double zM[AB_COUPLING_MAX_Z], zK[AB_COUPLING_MAX_Z], zC[AB_COUPLING_MAX_Z], zMt[AB_COUPLING_MAX_Z], zh,
+      zacc[AB_COUPLING_MAX_Z];
+  /* the rotor speed as a degree of freedom (docs/theory.md "Rotor speed"): with sp_on it is the last body dof
+   * (index nz_body, kind AB_COUPLING_DOF_SPEED), its states the azimuth lead over the reference azimuth psi
+   * (rad) and the speed change dW (rad/s) over the reference speed Omega, which the linear parts and dt keep;
+   * every evaluation sees Wa = Omega + dW. sp_mode: the model's ab_input_speed_dof; sp_I the hub and drive-train
+   * inertia (blades excluded); the governor's gains, torque limit and feed-forward torque sp_Qff (its integrator's
+   * start); sp_Q the drive torque of the last rhs */
+  int nz_body, sp_mode, sp_on;
+  double Wa, sp_I, sp_Kp, sp_Ki, sp_Qmax, sp_Qff, sp_Q;
   double *zD, *mhubv; /* mhubv (6 n): M~^-1 times the hub-motion shape integrals hubv */
   double *zq;         /* nb x 8 n: the deflection products of root_loads at the state of the last hub-load sum */
   double zaero[AB_COUPLING_MAX_BLADES][6]; /* and the aerodynamic parts of the root loads there */

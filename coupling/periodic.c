@@ -293,6 +293,7 @@ static int map_frac(const ab_coupling_rotor *r, int symmetric) {
 ab_status ab_coupling_rotor_monodromy(ab_ctx *ctx, ab_coupling_rotor *r, int frac, double fd_step, double *J) {
   ab_status st = AB_OK;
   AB_CHECK(r && J, AB_E_USAGE, "ab_coupling_rotor_monodromy: NULL argument");
+  AB_CHECK(!r->sp_on, AB_E_USAGE, "the monodromy is at a fixed rotor speed: the rotor speed is free");
   AB_CHECK(frac == 1 || (frac == r->nb && r->spr % r->nb == 0 && !r->blades_differ), AB_E_USAGE,
            "monodromy over 1/%d revolution: expected 1 or the blade count %d with steps per revolution (%d) divisible "
            "by it and identical blades",
@@ -478,6 +479,9 @@ ab_status ab_coupling_rotor_periodic(ab_ctx *ctx, ab_coupling_rotor *r, const ab
   ab_coupling_periodic_opts o;
   ab_coupling_rev info;
   double change = INFINITY;
+  AB_CHECK(!r->sp_on, AB_E_USAGE,
+           "the periodic state is at a fixed rotor speed: the rotor speed is free (trim --autorotation finds the speed "
+           "of zero torque)");
   if (opts)
     o = *opts;
   else

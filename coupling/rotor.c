@@ -479,8 +479,8 @@ static ab_status step_setup(ab_ctx *ctx, ab_coupling_rotor *r, int new_point) {
   /* AUTO: ETD-AB4; with body dofs ETDRK4, whose stages evaluate the body-blade inertial coupling (the body's
    * acceleration follows the blades' structural accelerations, up to the highest kept mode) where AB4 would
    * extrapolate it: AB4's stability interval on the imaginary axis (0.43 h omega) is exceeded by the kept modes */
-  r->integ =
-      r->opts.integrator == AB_COUPLING_AUTO ? (r->nz > 0 ? AB_COUPLING_ETDRK4 : AB_COUPLING_ETD) : r->opts.integrator;
+  r->integ = r->opts.integrator == AB_COUPLING_AUTO ? (r->nz_body > 0 ? AB_COUPLING_ETDRK4 : AB_COUPLING_ETD)
+                                                    : r->opts.integrator;
   if (r->integ == AB_COUPLING_ETD || r->integ == AB_COUPLING_ETDRK4) {
     r->expl_mode = -1;
     if (new_point) AB_TRY(aero_jacobian(ctx, r));
@@ -532,6 +532,14 @@ static ab_status body_setup(ab_ctx *ctx, ab_coupling_rotor *r, const ab_input_mo
         r->nz++;
       }
   r->zh = b->hub_height;
+  r->nz_body = r->nz;
+  r->sp_mode = model->rotor.speed_dof;
+  r->sp_I = model->rotor.inertia;
+  if (r->sp_mode == AB_INPUT_SPEED_GOVERNED) {
+    r->sp_Kp = model->rotor.gov_gain;
+    r->sp_Ki = model->rotor.gov_integral;
+    r->sp_Qmax = model->rotor.gov_torque_max;
+  }
   const ab_input_root *rt = &model->root;
   int on = 0, off = 0;
   for (int k = 0; k < r->nb; k++) {
@@ -626,7 +634,10 @@ ab_status ab_coupling_rotor_create(ab_ctx *ctx, const ab_input_model *model, con
              "reduced-blade station %d at r = %.9g m differs from the blade-element station at %.9g m", k, red->st_r[k],
              rk);
   }
-  const size_t nn = (size_t)r->n * (size_t)r->n, ny = (size_t)r->ny, nbs = (size_t)r->nb * (size_t)r->ns;
+  /* state storage for the largest layout: with the rotor-speed states (ab_coupling_rotor_set_speed_free) */
+  const int nz_max = r->nz_body + (r->sp_mode != AB_INPUT_SPEED_FIXED);
+  const size_t nn = (size_t)r->n * (size_t)r->n, ny = (size_t)(r->zoff + 2 * nz_max),
+               nbs = (size_t)r->nb * (size_t)r->ns;
   AB_ALLOC(r->Minv, nn);
   AB_ALLOC(r->Kt, nn);
   AB_ALLOC(r->Ct, nn);
@@ -677,6 +688,7 @@ ab_status ab_coupling_rotor_create(ab_ctx *ctx, const ab_input_model *model, con
   {
     const size_t m = 2 * (size_t)r->n, mn = m * (size_t)r->n;
     r->nN = r->n * r->nb + r->ni + r->nz;
+    const size_t nN_max = (size_t)(r->nN + nz_max - r->nz);
     AB_ALLOC(r->etd_X, m * m);
     AB_ALLOC(r->etd_E, m * m);
     AB_ALLOC(r->etd_E2, m * m);
@@ -700,7 +712,7 @@ ab_status ab_coupling_rotor_create(ab_ctx *ctx, const ab_input_model *model, con
     AB_ALLOC(r->etd_V, 3 * m * (size_t)r->nb);
     AB_ALLOC(r->etd_work, ab_coupling_etd_work_size(r->n));
     AB_ALLOC(r->etd_ipiv, 6 * (size_t)r->n);
-    for (int j = 0; j < 4; j++) AB_ALLOC(r->etd_N[j], (size_t)r->nN);
+    for (int j = 0; j < 4; j++) AB_ALLOC(r->etd_N[j], nN_max);
     AB_ALLOC(r->ya, ny);
     AB_ALLOC(r->jac, ny * ny);
     AB_ALLOC(r->sh_lu, ny * ny);
@@ -719,8 +731,8 @@ ab_status ab_coupling_rotor_create(ab_ctx *ctx, const ab_input_model *model, con
       tmax = fmax(tmax, fmax(fmax(fabs(red->tip_w[i]), fabs(red->tip_v[i])), r->R * fabs(red->tip_phi[i])));
     r->q_floor = 1e-9 * r->R / (tmax > 0.0 ? tmax : 1.0);
   }
-  if (r->nz > 0) {
-    const int nz = r->nz, m = 2 * nz;
+  if (nz_max > 0) {
+    const int nz = nz_max, m = 2 * nz;
     AB_ALLOC(r->zD, (size_t)r->nb * (size_t)r->n * (size_t)(nz + 1));
     AB_ALLOC(r->mhubv, 6 * (size_t)r->n);
     for (int a = 0; a < 6; a++)
@@ -740,7 +752,7 @@ ab_status ab_coupling_rotor_create(ab_ctx *ctx, const ab_input_model *model, con
     AB_ALLOC(r->bz_ipiv, 6 * (size_t)nz);
     /* the linear part's mass: the body's plus the blades' rigid-body mass (translation; pitch and roll: the blades'
      * mass at the hub height and the rotor disk's inertia about a diameter) */
-    for (int k = 0; k < nz; k++) {
+    for (int k = 0; k < r->nz_body; k++) {
       const int tr = r->zdof[k] == AB_INPUT_BODY_X || r->zdof[k] == AB_INPUT_BODY_Y;
       r->zMt[k] = r->zM[k] + r->nb * (tr ? r->lq_m : r->lq_m * r->zh * r->zh + 0.5 * r->lq_s2);
       AB_CHECK_AT(r->zMt[k] > 0.0, AB_E_INPUT, model->body.loc,
@@ -756,6 +768,7 @@ ab_status ab_coupling_rotor_create(ab_ctx *ctx, const ab_input_model *model, con
   r->lambda_free = model->operating.mu * tan(model->operating.shaft_tilt);
   r->area = AB_PI * r->R * r->R;
   r->norm_T = r->rho * r->area * (r->Omega * r->R) * (r->Omega * r->R);
+  r->Wa = r->Omega;
   AB_TRY(integrator_setup(ctx, r)); /* at the operating point: the exponential integrators' aerodynamic part */
   *rotor = r;
   r = NULL;
@@ -811,12 +824,52 @@ ab_status ab_coupling_rotor_set_omega(ab_ctx *ctx, ab_coupling_rotor *r, double 
   r->opts.omega = omega;
   r->dt = r->dpsi / omega;
   r->norm_T = r->rho * r->area * (omega * r->R) * (omega * r->R);
+  r->Wa = omega + (r->sp_on ? r->y[r->zoff + 2 * r->nz - 1] : 0.0);
   update_matrices(r);
   ab_coupling_rotor_history_reset(r);
   AB_TRY(integrator_setup(ctx, r));
 cleanup:
   return st;
 }
+ab_status ab_coupling_rotor_set_speed_free(ab_ctx *ctx, ab_coupling_rotor *r, int on, double q_ff) {
+  ab_status st = AB_OK;
+  AB_CHECK(r, AB_E_USAGE, "ab_coupling_rotor_set_speed_free: NULL rotor");
+  AB_CHECK(!on || r->sp_mode != AB_INPUT_SPEED_FIXED, AB_E_USAGE,
+           "the rotor speed is fixed in this model: give rotor.speed_dof: free or governed (and rotor.inertia)");
+  r->sp_Qff = q_ff;
+  if (!on != !r->sp_on) {
+    const int nzb = r->nz_body;
+    double *z = r->y + r->zoff;
+    if (on) { /* [z; z'] -> [z, lead; z', dW] */
+      memmove(z + nzb + 1, z + nzb, (size_t)nzb * sizeof *z);
+      z[nzb] = 0.0;
+      z[2 * nzb + 1] = 0.0;
+      r->zdof[nzb] = AB_COUPLING_DOF_SPEED;
+      r->zM[nzb] = r->sp_I;
+      /* the linear part: the governor's PI as spring and damper, the blades' rigid inertia about the shaft */
+      r->zK[nzb] = r->sp_mode == AB_INPUT_SPEED_GOVERNED ? r->sp_Ki : 0.0;
+      r->zC[nzb] = r->sp_mode == AB_INPUT_SPEED_GOVERNED ? r->sp_Kp : 0.0;
+      r->zMt[nzb] = r->sp_I + r->nb * r->lq_s2;
+      AB_CHECK_AT(r->zMt[nzb] > 0.0, AB_E_INPUT, r->model->rotor.speed_dof_loc,
+                  "free rotor speed: the rotor has no inertia about the shaft; give rotor.inertia > 0 [kg m^2]");
+      r->nz = nzb + 1;
+    } else {
+      memmove(z + nzb, z + nzb + 1, (size_t)nzb * sizeof *z);
+      r->nz = nzb;
+    }
+    r->sp_on = !!on;
+    r->ny = r->zoff + 2 * r->nz;
+    r->nN = r->n * r->nb + r->ni + r->nz;
+    r->Wa = r->Omega;
+    r->jac_ok = 0;
+    ab_coupling_rotor_history_reset(r);
+    AB_TRY(step_setup(ctx, r, 0));
+  }
+  ab_coupling_rotor_history_reset(r);
+cleanup:
+  return st;
+}
+int ab_coupling_rotor_speed_free(const ab_coupling_rotor *r) { return r->sp_on; }
 void ab_coupling_rotor_restart(ab_coupling_rotor *r) { ab_coupling_rotor_history_reset(r); }
 void ab_coupling_rotor_freeze_inflow(ab_coupling_rotor *r, int frozen) {
   r->inflow_frozen = frozen;
@@ -890,7 +943,7 @@ static void hub_forcing_add(const ab_coupling_rotor *r, const hub_terms *t, doub
   const double *Au = r->hubv, *Av = Au + n, *Aw = Av + n, *Bu = Aw + n, *Bv = Bu + n, *Bw = Bv + n;
   for (int i = 0; i < n; i++)
     F[i] += -(t->ex[0] * Au[i] + t->ex[1] * Av[i] + t->ex[2] * Aw[i]) - t->wdz * Bv[i] + t->wdy * Bw[i] +
-            2.0 * r->Omega * t->wbz * Bu[i] - 2.0 * r->Omega * t->wbx * Bw[i];
+            2.0 * r->Wa * t->wbz * Bu[i] - 2.0 * r->Wa * t->wbx * Bw[i];
 }
 
 /* The hub motion of a unit rate (or acceleration) of body dof k: hub velocity (acceleration) acc, angular rate
@@ -908,6 +961,9 @@ static void body_unit(const ab_coupling_rotor *r, int k, double acc[3], double r
       acc[0] = r->zh;
       rd[1] = 1.0;
       break;
+    case AB_COUPLING_DOF_SPEED: /* the rotor's angular acceleration (its speed enters as Wa, not as a hub rate) */
+      rd[2] = 1.0;
+      break;
     default: /* roll */
       acc[1] = -r->zh;
       rd[0] = 1.0;
@@ -924,6 +980,8 @@ static double body_force(const ab_coupling_rotor *r, int k, const double H[6]) {
       return H[1];
     case AB_INPUT_BODY_PITCH:
       return H[4] + r->zh * H[0];
+    case AB_COUPLING_DOF_SPEED: /* the blades' moment on the hub about the shaft */
+      return H[5];
     default:
       return H[3] - r->zh * H[1];
   }
@@ -970,6 +1028,14 @@ static void hub_loads(ab_coupling_rotor *r, double psi, const double *y, const d
   }
 }
 
+/* The drive torque (N m) on the shaft at azimuth lead z and speed change zd: none for a free rotor; the governor's
+ * PI on the speed error, from its feed-forward torque, limited to 0 .. torque_max (a freewheel: the engine never
+ * brakes the rotor). */
+static double drive_torque(const ab_coupling_rotor *r, double z, double zd) {
+  if (r->sp_mode != AB_INPUT_SPEED_GOVERNED) return 0.0;
+  return fmin(fmax(r->sp_Qff - r->sp_Kp * zd - r->sp_Ki * z, 0.0), r->sp_Qmax);
+}
+
 /* The body's accelerations with the blades' (rigid-body coupling through the hub): the blade accelerations
  * r->qdd (nb x n, without hub acceleration) and the body force are affine in the body accelerations a, so
  * (diag(M) - dQ/da) a = Q(0) - K z - C z' is assembled by superposition (one hub-load sum per dof) and solved;
@@ -979,8 +1045,9 @@ static ab_status body_solve(ab_ctx *ctx, ab_coupling_rotor *r, double psi, const
   const int n = r->n, nb = r->nb, nz = r->nz;
   const size_t nbn = (size_t)nb * (size_t)n;
   const double *z = y + r->zoff, *zd = z + nz;
-  double H[6], Q0[4], A[16], rhs[4];
-  lapack_int ipiv[4];
+  enum { MZ = AB_COUPLING_MAX_Z };
+  double H[6], Q0[MZ], A[MZ * MZ], rhs[MZ];
+  lapack_int ipiv[MZ];
   double *qk = r->zD + nbn * (size_t)nz;
   /* D_bk = M~^-1 (modal hub forcing of a unit acceleration of dof k on blade b), from M~^-1 A_a, M~^-1 B_a */
   const double *mAu = r->mhubv, *mAv = mAu + n, *mAw = mAv + n, *mBv = mAu + 4 * n, *mBw = mAu + 5 * n;
@@ -1009,11 +1076,13 @@ static ab_status body_solve(ab_ctx *ctx, ab_coupling_rotor *r, double psi, const
     const double *D = r->zD + (size_t)k * nbn;
     for (size_t i = 0; i < nbn; i++) qk[i] = r->qdd[i] + D[i];
     hub_loads(r, psi, y, qk, &u, r->nb == 1, 0, H, NULL);
-    for (int j = 0; j < nz; j++) A[j + 4 * k] = -(body_force(r, j, H) - Q0[j]);
-    A[k + 4 * k] += r->zM[k];
+    for (int j = 0; j < nz; j++) A[j + MZ * k] = -(body_force(r, j, H) - Q0[j]);
+    A[k + MZ * k] += r->zM[k];
   }
-  for (int k = 0; k < nz; k++) rhs[k] = Q0[k] - r->zK[k] * z[k] - r->zC[k] * zd[k];
-  AB_CHECK(LAPACKE_dgesv(LAPACK_COL_MAJOR, nz, 1, A, 4, ipiv, rhs, 4) == 0, AB_E_NUMERIC,
+  for (int k = 0; k < nz; k++)
+    rhs[k] = r->zdof[k] == AB_COUPLING_DOF_SPEED ? Q0[k] + (r->sp_Q = drive_torque(r, z[k], zd[k]))
+                                                 : Q0[k] - r->zK[k] * z[k] - r->zC[k] * zd[k];
+  AB_CHECK(LAPACKE_dgesv(LAPACK_COL_MAJOR, nz, 1, A, MZ, ipiv, rhs, MZ) == 0, AB_E_NUMERIC,
            "the rotor-body mass matrix is singular at psi = %g deg", psi / AB_DEG);
   for (int k = 0; k < nz; k++) {
     const double a = rhs[k], *D = r->zD + (size_t)k * nbn;
@@ -1053,12 +1122,21 @@ ab_status ab_coupling_rhs(ab_ctx *ctx, ab_coupling_rotor *r, double psi, const d
     AB_CHECK(isfinite(y[i]), AB_E_DIVERGED,
              "aeroelastic response diverged at t = %.6g s (psi = %.6g deg): non-finite state on blade %d", r->time,
              psi / AB_DEG, i < 2 * n * nb ? i / (2 * n) : 0);
+  /* the rotor speed and azimuth this evaluation sees: with the speed dof, the reference ones plus its states (the
+   * airspeed held: mu and lambda scale with Omega / Wa) */
+  const int ks = r->sp_on ? r->nz - 1 : -1;
+  const double dW = ks >= 0 ? y[r->zoff + r->nz + ks] : 0.0;
+  if (ks >= 0) psi += y[r->zoff + ks];
+  const double Wa = r->Omega + dW, sc = r->Omega / Wa;
+  AB_CHECK(Wa > 0.0, AB_E_DIVERGED, "the rotor stopped at t = %.6g s: rotor speed %.6g rad/s (free rotor speed)",
+           r->time, Wa);
+  r->Wa = Wa;
   ab_aero_flight fl;
   memset(&fl, 0, sizeof fl);
-  fl.omega = r->Omega;
+  fl.omega = Wa;
   fl.radius = r->R;
-  fl.mu = r->mu;
-  fl.lambda_free = r->lambda_free;
+  fl.mu = r->mu * sc;
+  fl.lambda_free = r->lambda_free * sc;
   /* the hub motion: prescribed, plus the body's velocities (its accelerations follow from body_solve) */
   if (r->has_hub)
     r->hubx = r->hub;
@@ -1067,6 +1145,7 @@ ab_status ab_coupling_rhs(ab_ctx *ctx, ab_coupling_rotor *r, double psi, const d
   r->hubx_on = r->has_hub || r->nz > 0;
   for (int k = 0; k < r->nz; k++) {
     double v[3], w[3];
+    if (k == ks) continue;
     body_unit(r, k, v, w);
     const double zd = y[r->zoff + r->nz + k];
     for (int d = 0; d < 3; d++) {
@@ -1081,7 +1160,7 @@ ab_status ab_coupling_rhs(ab_ctx *ctx, ab_coupling_rotor *r, double psi, const d
     }
   }
   double T = 0.0, cmx = 0.0, cmy = 0.0;
-  const double lnorm = 1.0 / (r->rho * r->Omega * r->Omega * r->R * r->R * r->R);
+  const double lnorm = 1.0 / (r->rho * Wa * Wa * r->R * r->R * r->R);
   if (r->inflow) ab_aero_inflow_forcing_zero(r->inflow, r->forcing);
   /* the section kinematics of every blade in two products (w, v, phi, w', v' from q; w', v' rates from q'), the
    * generalised forces in one (coupling_impl.h: Pq, Pqd, Pf) */
@@ -1170,6 +1249,13 @@ ab_status ab_coupling_rhs(ab_ctx *ctx, ab_coupling_rotor *r, double psi, const d
       blade_hub_terms(&r->hubx, psib, &t);
       hub_forcing_add(r, &t, F);
     }
+    if (dW != 0.0) /* the linear part's K~ and C~ are at Omega: the rest of Wa^2 Komega~ and Wa G~ */
+      for (int i = 0; i < n; i++) {
+        double f = 0.0;
+        for (int j = 0; j < n; j++)
+          f += (Wa * Wa - r->Omega * r->Omega) * red->Komega[i + j * n] * q[j] + dW * red->G[i + j * n] * qd[j];
+        F[i] -= f;
+      }
     if (r->damper_off[b]) { /* an inoperative lag damper: take its share of C~ back */
       const double *vs = red->root_vs;
       double rate = 0.0;
@@ -1207,18 +1293,19 @@ ab_status ab_coupling_rhs(ab_ctx *ctx, ab_coupling_rotor *r, double psi, const d
       dqd[i] = acc[i];
     }
   }
-  r->ct_aero = T / r->norm_T;
-  r->cmx_aero = cmx / (r->norm_T * r->R);
-  r->cmy_aero = cmy / (r->norm_T * r->R);
+  const double normW = r->norm_T / (sc * sc);
+  r->ct_aero = T / normW;
+  r->cmx_aero = cmx / (normW * r->R);
+  r->cmy_aero = cmy / (normW * r->R);
   if (r->inflow) {
     double *dx = dydt + 2 * n * nb;
     if (r->inflow_uniform) {
       for (int i = 0; i < r->ni; i++) dx[i] = 0.0; /* algebraic: updated after each step */
     } else {
-      r->ifl.mu = r->mu;
-      r->ifl.lambda_f = r->lambda_free;
+      r->ifl.mu = r->mu * sc;
+      r->ifl.lambda_f = r->lambda_free * sc;
       AB_TRY(ab_aero_inflow_deriv(ctx, r->inflow, &r->ifl, y + 2 * n * nb, r->forcing, r->xdot));
-      for (int i = 0; i < r->ni; i++) dx[i] = r->Omega * r->xdot[i]; /* d/d(Omega t) -> d/dt */
+      for (int i = 0; i < r->ni; i++) dx[i] = Wa * r->xdot[i]; /* d/d(Omega t) -> d/dt */
     }
   }
 cleanup:
@@ -1227,7 +1314,8 @@ cleanup:
 
 /* Steady inflow state x (ni) of the loads (CT, CMx, CMy) (uniform-pressure + linear-moment disk loading). */
 ab_status ab_coupling_inflow_steady(ab_ctx *ctx, ab_coupling_rotor *r, double ct, double cmx, double cmy, double *x) {
-  ab_aero_inflow_flight fl = {r->mu, r->lambda_free};
+  const double sc = r->Omega / r->Wa; /* the flight condition at the speed of the last evaluation */
+  ab_aero_inflow_flight fl = {r->mu * sc, r->lambda_free * sc};
   return ab_aero_inflow_steady_loads(ctx, r->inflow, &fl, ct, cmx, cmy, x, NULL);
 }
 
@@ -1591,7 +1679,7 @@ static void mass_point_force(const ab_coupling_rotor *r, int j, const double *q,
                              const hub_terms *t, double f[3], double pos[3]) {
   const ab_modal_reduced *red = r->red;
   const int n = r->n;
-  const double W = r->Omega;
+  const double W = r->Wa;
   const double *Uu = red->lq_u + (size_t)j * n, *Uv = red->lq_v + (size_t)j * n, *Uw = red->lq_w + (size_t)j * n;
   double u = 0, v = 0, w = 0, ud = 0, vd = 0, udd = 0, vdd = 0, wdd = 0;
   for (int i = 0; i < n; i++) {
@@ -1669,7 +1757,7 @@ static void root_loads(const ab_coupling_rotor *r, double psib, const double *q,
   /* the d'Alembert forces of the load-recovery points (mass_point_force) summed in modal form: linear terms through
    * A_a = sum dm U_a, B_a = sum dm x U_a (hubv), the products of two deflections through z_ab = P_ab^T q, so that
    * sum_j dm (U_a,j . q)(U_b,j . y) = z_ab . y (hub_direct keeps the point-by-point sum as the check) */
-  const double W = r->Omega, W2 = W * W, m = r->lq_m, S1 = r->lq_s1, S2 = r->lq_s2;
+  const double W = r->Wa, W2 = W * W, m = r->lq_m, S1 = r->lq_s1, S2 = r->lq_s2;
   const double *Au = r->hubv, *Av = Au + n, *Aw = Av + n, *Bu = Aw + n, *Bv = Bu + n, *Bw = Bv + n;
   const double *z[8];
   for (int ab = 0; ab < 8; ab++) z[ab] = zq + (size_t)ab * n;
@@ -1709,14 +1797,23 @@ static void root_loads(const ab_coupling_rotor *r, double psib, const double *q,
   }
 }
 
+/* The azimuth of blade 0 at the current state: the reference azimuth plus the speed dof's lead. */
+static double psi_seen(const ab_coupling_rotor *r) { return r->psi + (r->sp_on ? r->y[r->zoff + r->nz - 1] : 0.0); }
+
 ab_status ab_coupling_rotor_get(ab_ctx *ctx, ab_coupling_rotor *r, ab_coupling_output *out) {
   ab_status st = AB_OK;
   const int n = r->n;
   AB_TRY(eval_current(ctx, r));
   memset(out, 0, sizeof *out);
+  const double psi = psi_seen(r), sc = r->Omega / r->Wa, normW = r->norm_T / (sc * sc);
   out->time = r->time;
-  out->psi = r->psi;
+  out->psi = psi;
   out->n_blades = r->nb;
+  out->omega = r->Wa;
+  if (r->sp_on) {
+    out->omega_dot = r->zacc[r->nz - 1];
+    out->q_drive = r->sp_Q;
+  }
   double H[6];
   for (int b = 0; b < r->nb; b++) {
     const double *q = r->y + (size_t)b * 2 * (size_t)n, *qd = q + n;
@@ -1729,14 +1826,14 @@ ab_status ab_coupling_rotor_get(ab_ctx *ctx, ab_coupling_rotor *r, ab_coupling_o
       out->tip_phi_dot[b] += r->red->tip_phi[i] * qd[i];
     }
   }
-  hub_loads(r, r->psi, r->y, r->qdd, hub_seen(r), 1, 1, H, out->root);
-  out->n_body = r->nz;
-  for (int k = 0; k < r->nz; k++) {
+  hub_loads(r, psi, r->y, r->qdd, hub_seen(r), 1, 1, H, out->root);
+  out->n_body = r->nz_body;
+  for (int k = 0; k < r->nz_body; k++) {
     out->body[k] = r->y[r->zoff + k];
     out->body_dot[k] = r->y[r->zoff + r->nz + k];
     out->body_dof[k] = r->zdof[k];
   }
-  const double c0 = cos(r->psi), s0 = sin(r->psi);
+  const double c0 = cos(psi), s0 = sin(psi);
   for (int d = 0; d < 6; d++) out->hub_fixed[d] = H[d];
   out->hub_rot[0] = c0 * H[0] + s0 * H[1];
   out->hub_rot[1] = -s0 * H[0] + c0 * H[1];
@@ -1744,8 +1841,8 @@ ab_status ab_coupling_rotor_get(ab_ctx *ctx, ab_coupling_rotor *r, ab_coupling_o
   out->hub_rot[3] = c0 * H[3] + s0 * H[4];
   out->hub_rot[4] = -s0 * H[3] + c0 * H[4];
   out->hub_rot[5] = H[5];
-  out->ct = H[2] / r->norm_T;
-  out->cq = -H[5] / (r->norm_T * r->R);
+  out->ct = H[2] / normW;
+  out->cq = -H[5] / (normW * r->R);
   out->cp = out->cq;
   out->ct_aero = r->ct_aero;
   out->n_inflow = r->ni;
@@ -1754,7 +1851,7 @@ ab_status ab_coupling_rotor_get(ab_ctx *ctx, ab_coupling_rotor *r, ab_coupling_o
   out->cmy_aero = r->cmy_aero;
   if (r->inflow) {
     ab_aero_inflow_result ir;
-    ab_aero_inflow_flight fl = {r->mu, r->lambda_free};
+    ab_aero_inflow_flight fl = {r->mu * sc, r->lambda_free * sc};
     ab_aero_inflow_summary(r->inflow, &fl, r->y + 2 * n * r->nb, &ir);
     out->lambda_mean = ir.lambda_mean;
   } else {
@@ -1771,7 +1868,7 @@ ab_status ab_coupling_rotor_hub_direct(ab_ctx *ctx, ab_coupling_rotor *r, double
   AB_TRY(eval_current(ctx, r));
   for (int d = 0; d < 6; d++) hub[d] = 0.0;
   for (int b = 0; b < r->nb; b++) {
-    const double psib = r->psi + 2.0 * AB_PI * b / r->nb;
+    const double psib = psi_seen(r) + 2.0 * AB_PI * b / r->nb;
     const double c = cos(psib), s = sin(psib);
     const double *q = r->y + (size_t)b * 2 * (size_t)n, *qd = q + n, *qdd = r->qdd + (size_t)b * (size_t)n;
     /* one point load f (blade components) at blade position p, plus a couple m, in hub coordinates */

@@ -15,10 +15,12 @@ static double now_seconds(void) {
 }
 
 /* columns: time, psi, per blade 12 (tip w v phi, rates, root Fx..Mz), hub fixed 6, hub rotating 6, ct cq cp, inflow,
- * per body dof its displacement and rate */
-static int n_columns(const ab_coupling_rotor *r) { return 2 + 12 * r->nb + 12 + 3 + r->ni + 2 * r->nz; }
+ * per body dof its displacement and rate, with the rotor speed free: the speed, its rate and the drive torque */
+static int n_columns(const ab_coupling_rotor *r) {
+  return 2 + 12 * r->nb + 12 + 3 + r->ni + 2 * r->nz_body + (r->sp_on ? 3 : 0);
+}
 
-static void fill_row(const ab_coupling_output *o, int ni, double *row) {
+static void fill_row(const ab_coupling_output *o, int ni, int speed, double *row) {
   int c = 0;
   row[c++] = o->time;
   row[c++] = o->psi / AB_DEG;
@@ -42,6 +44,11 @@ static void fill_row(const ab_coupling_output *o, int ni, double *row) {
     row[c++] = ang ? o->body[k] / AB_DEG : o->body[k];
     row[c++] = ang ? o->body_dot[k] / AB_DEG : o->body_dot[k];
   }
+  if (speed) {
+    row[c++] = o->omega;
+    row[c++] = o->omega_dot;
+    row[c++] = o->q_drive;
+  }
 }
 
 static ab_status write_history(ab_ctx *ctx, const ab_coupling_rotor *r, const char *path, int nrow,
@@ -63,8 +70,9 @@ static ab_status write_history(ab_ctx *ctx, const ab_coupling_rotor *r, const ch
   for (int d = 0; d < 6; d++) fprintf(f, ",hubrot_%s", load[d]);
   fprintf(f, ",ct,cq,cp");
   for (int i = 0; i < r->ni; i++) fprintf(f, ",inflow_%d", i);
-  for (int k = 0; k < r->nz; k++)
+  for (int k = 0; k < r->nz_body; k++)
     fprintf(f, ",body_%s,body_%s_dot", ab_input_body_dof_name(r->zdof[k]), ab_input_body_dof_name(r->zdof[k]));
+  if (r->sp_on) fprintf(f, ",omega,omega_dot,q_drive");
   fprintf(f, "\n");
   const int nc = n_columns(r);
   for (int i = 0; i < nrow; i++) {
@@ -105,7 +113,7 @@ ab_status ab_coupling_simulate_rows(ab_ctx *ctx, ab_coupling_rotor *r, int revs,
     if (rows) {
       run = ab_coupling_rotor_get(ctx, r, &o);
       if (run != AB_OK) break;
-      fill_row(&o, r->ni, rows + (size_t)nrow++ * (size_t)nc);
+      fill_row(&o, r->ni, r->sp_on, rows + (size_t)nrow++ * (size_t)nc);
     }
     run = ab_coupling_rotor_step(ctx, r);
     if (run == AB_OK) steps++;
@@ -118,7 +126,7 @@ ab_status ab_coupling_simulate_rows(ab_ctx *ctx, ab_coupling_rotor *r, int revs,
     for (int s = 0; s < N && run == AB_OK; s++) {
       run = ab_coupling_rotor_get(ctx, r, &o);
       if (run != AB_OK) break;
-      if (rows) fill_row(&o, r->ni, rows + (size_t)nrow++ * (size_t)nc);
+      if (rows) fill_row(&o, r->ni, r->sp_on, rows + (size_t)nrow++ * (size_t)nc);
       const double beta = o.tip_w[0] / span;
       rev->ct += o.ct / N;
       rev->cq += o.cq / N;
@@ -139,9 +147,10 @@ ab_status ab_coupling_simulate_rows(ab_ctx *ctx, ab_coupling_rotor *r, int revs,
   }
   if (run == AB_OK && rows) {
     run = ab_coupling_rotor_get(ctx, r, &o);
-    if (run == AB_OK) fill_row(&o, r->ni, rows + (size_t)nrow++ * (size_t)nc);
+    if (run == AB_OK) fill_row(&o, r->ni, r->sp_on, rows + (size_t)nrow++ * (size_t)nc);
   }
   sum->wall_seconds = now_seconds() - t0;
+  sum->omega_final = r->sp_on ? r->Omega + r->y[r->zoff + 2 * r->nz - 1] : r->Omega;
   sum->revs = revs;
   sum->steps = steps;
   sum->dpsi = r->dpsi;

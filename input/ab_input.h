@@ -180,6 +180,15 @@ typedef enum ab_input_body_dof {
   AB_INPUT_BODY_NDOF = 4
 } ab_input_body_dof;
 
+/* How the rotor speed behaves in the loop (rotor.speed_dof). */
+typedef enum ab_input_speed_dof {
+  AB_INPUT_SPEED_FIXED = 0,   /* prescribed (default) */
+  AB_INPUT_SPEED_FREE = 1,    /* autorotation: no drive torque */
+  AB_INPUT_SPEED_GOVERNED = 2 /* PI governor on the speed error, torque limited */
+} ab_input_speed_dof;
+/* Name "fixed" / "free" / "governed". */
+const char *ab_input_speed_dof_name(int d);
+
 typedef struct ab_input_body {
   int present;                          /* 1 when the block exists */
   int active[AB_INPUT_BODY_NDOF];       /* 1 for the dofs listed */
@@ -203,7 +212,13 @@ typedef struct ab_input_model {
     double radius;  /* m */
     double omega;   /* rad/s (from speed_rpm or speed) */
     double precone; /* rad */
-    ab_srcloc loc, omega_loc;
+    /* rotor speed as a degree of freedom: inertia of hub and drive train about the shaft without the blades
+     * (kg m^2), speed_dof (ab_input_speed_dof), the governor's PI gains (N m per rad/s, N m per rad) and torque
+     * limit (N m) */
+    double inertia;
+    int speed_dof;
+    double gov_gain, gov_integral, gov_torque_max;
+    ab_srcloc loc, omega_loc, speed_dof_loc;
   } rotor;
 
   ab_input_root root;

@@ -372,9 +372,13 @@ static void not_both(rd *r, const kv *a, const kv *b, const char *parent, const 
 /* ---------------------------------------------------------------------------------------------
  * Blocks */
 
+static const char *const speed_dof_names[3] = {"fixed", "free", "governed"};
+const char *ab_input_speed_dof_name(int d) { return d >= 0 && d < 3 ? speed_dof_names[d] : "?"; }
+
 static void parse_rotor(rd *r, const kv *top) {
-  enum { BLADES, RADIUS, RPM, SPEED, PRECONE, N };
-  kv s[N] = {{.name = "blades"}, {.name = "radius"}, {.name = "speed_rpm"}, {.name = "speed"}, {.name = "precone"}};
+  enum { BLADES, RADIUS, RPM, SPEED, PRECONE, INERTIA, SPEED_DOF, GOVERNOR, N };
+  kv s[N] = {{.name = "blades"},  {.name = "radius"},  {.name = "speed_rpm"}, {.name = "speed"},
+             {.name = "precone"}, {.name = "inertia"}, {.name = "speed_dof"}, {.name = "governor"}};
   ab_input_model *m = r->m;
   ab_srcloc where = key_loc(r, top, (ab_srcloc){r->file, 1, 1});
   double x;
@@ -403,6 +407,27 @@ static void parse_rotor(rd *r, const kv *top) {
     ab_input_diag_add(&r->d, where, "missing rotor speed in rotor, expected speed_rpm [rpm] or speed [rad/s]");
   }
   if (get_num(r, &s[PRECONE], "rotor", "deg", NUM_ANY, &x) == 1) m->rotor.precone = x * AB_DEG;
+  get_num(r, &s[INERTIA], "rotor", "kg m^2", NUM_GE0, &m->rotor.inertia);
+  if (s[SPEED_DOF].key) {
+    int d = get_enum(r, &s[SPEED_DOF], "rotor", speed_dof_names, 3);
+    if (d >= 0) m->rotor.speed_dof = d;
+    m->rotor.speed_dof_loc = val_loc(r, &s[SPEED_DOF]);
+  }
+  if (s[GOVERNOR].key) {
+    enum { GAIN, INTEGRAL, TORQUE_MAX, NG };
+    kv g[NG] = {{.name = "gain"}, {.name = "integral"}, {.name = "torque_max"}};
+    ab_srcloc gw = key_loc(r, &s[GOVERNOR], where);
+    if (m->rotor.speed_dof != AB_INPUT_SPEED_GOVERNED)
+      ab_warn_set(r->ctx, gw, "rotor.governor has no effect unless rotor.speed_dof is governed");
+    if (map_collect(r, s[GOVERNOR].val, "rotor.governor", gw, g, NG)) {
+      req_num(r, &g[GAIN], "rotor.governor", gw, "N m per rad/s", NUM_GE0, &m->rotor.gov_gain);
+      req_num(r, &g[INTEGRAL], "rotor.governor", gw, "N m per rad", NUM_GE0, &m->rotor.gov_integral);
+      req_num(r, &g[TORQUE_MAX], "rotor.governor", gw, "N m", NUM_GT0, &m->rotor.gov_torque_max);
+    }
+  } else if (m->rotor.speed_dof == AB_INPUT_SPEED_GOVERNED) {
+    missing(r, where, "rotor", "governor",
+            "a mapping with gain [N m per rad/s], integral [N m per rad], torque_max [N m]");
+  }
 }
 
 static void parse_root(rd *r, const kv *top) {

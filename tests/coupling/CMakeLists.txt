@@ -12,6 +12,8 @@ ab_test(test_coupling_robust SOURCES test_coupling_robust.c LIBS ab_coupling ab_
 # stability: hover eigenvalues, Floquet, the classical flap equation in forward flight
 ab_test(test_stability SOURCES test_stability.c LIBS ab_coupling ab_modal ab_beam ab_fem ab_aero ab_input ab_core)
 ab_test(test_autorotation SOURCES test_autorotation.c LIBS ab_coupling ab_modal ab_beam ab_fem ab_aero ab_input ab_core)
+# the rotor speed as a degree of freedom: spin-up, free autorotation, governor
+ab_test(test_speed_dof SOURCES test_speed_dof.c LIBS ab_coupling ab_modal ab_beam ab_fem ab_aero ab_input ab_core)
 ab_test(test_derivatives SOURCES test_derivatives.c LIBS ab_coupling ab_modal ab_beam ab_fem ab_aero ab_input ab_core)
 ab_test(test_ground_resonance SOURCES test_ground_resonance.c LIBS ab_coupling ab_modal ab_beam ab_fem ab_aero ab_input ab_core)
 # the Floquet analysis of a rigid flapping blade against SciPy's solution of the classical flap equation
