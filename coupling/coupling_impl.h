@@ -148,6 +148,10 @@ ab_status ab_coupling_rotor_set_step(ab_ctx *ctx, ab_coupling_rotor *r, double d
  * hub motion): the rotating blades see steady conditions (periodic.c's equilibrium, stability.c's eigen method). */
 int ab_coupling_axisym_hover(const ab_coupling_rotor *r);
 
+/* Multiblade coordinates (stability.c): T (ny x ny, column-major) with rotating state z = T(psi) zhat, zhat = [per
+ * group (collective, cyclic cos / sin pairs, differential): qhat, qhat'; inflow, body], and Td = dT/dt (Omega d/dpsi). */
+void ab_coupling_mbc_matrices(const ab_coupling_rotor *r, double psi, double *T, double *Td);
+
 /* Forget the multistep history and the evaluation cache (after a change of state; ab_coupling_rotor_restart). */
 void ab_coupling_rotor_history_reset(ab_coupling_rotor *r);
 /* dy/dt at blade-0 azimuth psi (rad) and state y (stores the section loads of this evaluation). */

@@ -476,11 +476,12 @@ cleanup:
 /* Integrator and its set-up for the current Omega, H and step: the ETD weights, or the explicit stability check. */
 static ab_status step_setup(ab_ctx *ctx, ab_coupling_rotor *r, int new_point) {
   ab_status st = AB_OK;
-  /* AUTO: ETD-AB4; with body dofs ETDRK4, whose stages evaluate the body-blade inertial coupling (the body's
-   * acceleration follows the blades' structural accelerations, up to the highest kept mode) where AB4 would
-   * extrapolate it: AB4's stability interval on the imaginary axis (0.43 h omega) is exceeded by the kept modes */
-  r->integ = r->opts.integrator == AB_COUPLING_AUTO ? (r->nz_body > 0 ? AB_COUPLING_ETDRK4 : AB_COUPLING_ETD)
-                                                    : r->opts.integrator;
+  /* AUTO: ETD-AB4; with body dofs or a free rotor speed ETDRK4, whose stages evaluate the body-blade inertial
+   * coupling (the body's or the shaft's acceleration follows the blades' structural accelerations, up to the highest
+   * kept mode) where AB4 would extrapolate it: AB4's stability interval on the imaginary axis (0.43 h omega) is
+   * exceeded by the kept modes (a free-speed hingeless rotor with 8 modes at 3 deg diverged within 40 steps) */
+  r->integ =
+      r->opts.integrator == AB_COUPLING_AUTO ? (r->nz > 0 ? AB_COUPLING_ETDRK4 : AB_COUPLING_ETD) : r->opts.integrator;
   if (r->integ == AB_COUPLING_ETD || r->integ == AB_COUPLING_ETDRK4) {
     r->expl_mode = -1;
     if (new_point) AB_TRY(aero_jacobian(ctx, r));

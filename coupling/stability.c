@@ -51,9 +51,7 @@ static void group_basis(int nb, int g, int b, double psib, double *t, double *dt
   }
 }
 
-/* T (ny x ny, column-major): rotating state z = T(psi) zhat, zhat = [per group: qhat, qhat'; inflow, body], and
- * Td = dT/dt (Omega d/dpsi). */
-static void mbc_matrices(const ab_coupling_rotor *r, double psi, double *T, double *Td) {
+void ab_coupling_mbc_matrices(const ab_coupling_rotor *r, double psi, double *T, double *Td) {
   const int n = r->n, nb = r->nb, ny = r->ny;
   const double Om = r->Omega;
   memset(T, 0, (size_t)ny * ny * sizeof *T);
@@ -297,6 +295,7 @@ ab_status ab_coupling_stability(ab_ctx *ctx, ab_coupling_rotor *r, const ab_coup
   double complex *w = NULL, *VR = NULL, *VL = NULL, *vr = NULL, *vl = NULL;
   int *ipiv = NULL;
   AB_CHECK(r && out, AB_E_USAGE, "ab_coupling_stability: NULL argument");
+  AB_CHECK(!r->sp_on, AB_E_USAGE, "stability is analysed at a fixed rotor speed: the rotor speed is free");
   *out = NULL;
   if (opts)
     o = *opts;
@@ -334,7 +333,7 @@ ab_status ab_coupling_stability(ab_ctx *ctx, ab_coupling_rotor *r, const ab_coup
   memcpy(y0, r->y, (size_t)ny * sizeof *y0);
   const double psi0 = r->psi, fd = o.fd_step > 0.0 ? o.fd_step : 1e-6;
   double period = 0.0;
-  mbc_matrices(r, psi0, T, Td);
+  ab_coupling_mbc_matrices(r, psi0, T, Td);
   if (method == AB_COUPLING_STAB_EIGEN) {
     /* A = d(rhs)/dy at the steady state by central differences (steps as the monodromy's) */
     double sq = 0.0, sqd = 0.0, sx = 1e-4;

@@ -125,7 +125,15 @@ void ab_coupling_sha256_hex(const void *data, size_t len, char hex[65]);
 /* ---- runtime ------------------------------------------------------------------------------------ */
 typedef struct ab_coupling_runtime ab_coupling_runtime;
 
+/* Where the runtime starts (ab_coupling_runtime_opts.start). */
+typedef enum ab_coupling_runtime_start {
+  AB_COUPLING_RUNTIME_START_PERIODIC = 0, /* (default) the periodic steady state at the export's controls and flight
+                                             condition (ab_coupling_rotor_periodic): no start-up transient */
+  AB_COUPLING_RUNTIME_START_REST = 1      /* blades at rest, inflow at the momentum solution (as `simulate`) */
+} ab_coupling_runtime_start;
+
 typedef struct ab_coupling_runtime_opts {
+  ab_coupling_runtime_start start;   /* default AB_COUPLING_RUNTIME_START_PERIODIC */
   double dpsi;                       /* rad azimuth step; <= 0: the export's dpsi_deg (the model's simulation.dpsi) */
   double diverge_tip;                /* divergence bound on |tip flap|, |tip lag| in rotor radii (default 1) */
   ab_coupling_integrator integrator; /* default AB_COUPLING_AUTO, as `aeroblade simulate` (ABM4 when all kept
@@ -135,9 +143,12 @@ typedef struct ab_coupling_runtime_opts {
 } ab_coupling_runtime_opts;
 void ab_coupling_runtime_opts_default(ab_coupling_runtime_opts *opts);
 
-/* Load an export (JSON or MAT v5). The rotor starts at rest at azimuth 0 with the export's operating
- * controls and flight state (the model's `operating` block) and the inflow at the momentum solution
- * (as `aeroblade simulate`). Errors: see the header comment; a partial load never leaks. */
+/* Load an export (JSON or MAT v5) with the export's operating controls and flight state (the model's `operating`
+ * block). opts->start PERIODIC (default): the rotor starts at its periodic steady state there (time 0, the azimuth of
+ * that state), so that the hub loads are steady before the first input; AB_E_NO_CONVERGENCE when it has none. REST:
+ * at rest at azimuth 0 with the inflow at the momentum solution (as `aeroblade simulate`). An export whose rotor speed
+ * is free or governed (rotor.speed_dof) runs with the speed as a degree of freedom from that state (the governor's
+ * integrator starting at the state's shaft torque). Errors: see the header comment; a partial load never leaks. */
 ab_status ab_coupling_runtime_load(ab_ctx *ctx, const char *path, const ab_coupling_runtime_opts *opts,
                                    ab_coupling_runtime **rt);
 void ab_coupling_runtime_destroy(ab_coupling_runtime **rt);
@@ -161,6 +172,11 @@ void ab_coupling_runtime_set_flight(ab_coupling_runtime *rt, double mu, double l
 void ab_coupling_runtime_set_hub(ab_coupling_runtime *rt, const ab_coupling_hub *hub);
 /* Restart the ABM4 history (the next step is an RK4 step, 4 evaluations): after a step change of an input. */
 void ab_coupling_runtime_restart(ab_coupling_runtime *rt);
+/* Trim to the thrust coefficient ct (ab_coupling_trim: collective in hover, collective and cyclic for zero
+ * flapping in forward flight) at the current flight condition and rotor speed, and continue from the trimmed periodic
+ * state (time 0); a free or governed rotor speed is held for the trim and free again after it (the governor's
+ * integrator at the trimmed torque). AB_E_NO_CONVERGENCE as ab_coupling_trim. */
+ab_status ab_coupling_runtime_trim(ab_ctx *ctx, ab_coupling_runtime *rt, double ct);
 /* Restart at azimuth psi0 (rad), blades at rest, inflow at the momentum solution (1) or zero (0). */
 ab_status ab_coupling_runtime_reset(ab_ctx *ctx, ab_coupling_runtime *rt, double psi0, int inflow_from_momentum);
 /* One azimuth step dpsi (time dt = dpsi / Omega) with the rotor's integrator. AB_E_DIVERGED as

@@ -79,7 +79,12 @@ const char *const ab_exp_num_name[EXM_NNUM] = {"blades",
                                                "cd1",
                                                "cd2",
                                                "cm0",
-                                               "format_version"};
+                                               "format_version",
+                                               "rotor_inertia",
+                                               "speed_dof",
+                                               "governor_gain",
+                                               "governor_integral",
+                                               "governor_torque_max"};
 
 const char *const ab_exp_str_name[EXS_NSTR] = {"version", "model",     "model_sha256", "created", "units",
                                                "frames",  "root_type", "element",      "inflow",  "content_sha256"};

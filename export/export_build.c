@@ -150,6 +150,11 @@ ab_status ab_exp_build(ab_ctx *ctx, const ab_input_model *model, const ab_coupli
   num[EXM_CD2] = model->aero.cd2;
   num[EXM_CM0] = model->aero.cm0;
   num[EXM_FORMAT_VERSION] = AB_EXPORT_FORMAT_VERSION;
+  num[EXM_ROTOR_INERTIA] = model->rotor.inertia;
+  num[EXM_SPEED_DOF] = model->rotor.speed_dof;
+  num[EXM_GOVERNOR_GAIN] = model->rotor.gov_gain;
+  num[EXM_GOVERNOR_INTEGRAL] = model->rotor.gov_integral;
+  num[EXM_GOVERNOR_TORQUE_MAX] = model->rotor.gov_torque_max;
   AB_TRY(file_sha256(ctx, model->path, hex));
   {
     char created[32];

@@ -82,6 +82,12 @@ enum {
   EXM_CD2,
   EXM_CM0,
   EXM_FORMAT_VERSION,
+  /* optional (0 when an export lacks them): the rotor speed as a degree of freedom */
+  EXM_ROTOR_INERTIA,
+  EXM_SPEED_DOF,
+  EXM_GOVERNOR_GAIN,
+  EXM_GOVERNOR_INTEGRAL,
+  EXM_GOVERNOR_TORQUE_MAX,
   EXM_NNUM
 };
 

@@ -271,6 +271,10 @@ ab_status ab_exp_read_json(ab_ctx *ctx, const char *path, const char *text, size
   AB_CHECK(cJSON_IsObject(meta), AB_E_INPUT, "%s: item 'meta' must be an object", path);
   for (int k = 0; k < EXM_NNUM; k++) {
     const cJSON *x;
+    if (k > EXM_FORMAT_VERSION && !cJSON_GetObjectItemCaseSensitive(meta, ab_exp_num_name[k])) {
+      e->num[k] = 0.0; /* optional: an export written before the item existed */
+      continue;
+    }
     AB_TRY(get_item(ctx, path, meta, "meta", ab_exp_num_name[k], &x));
     AB_CHECK(cJSON_IsNumber(x), AB_E_INPUT, "%s: meta.%s must be a number", path, ab_exp_num_name[k]);
     e->num[k] = x->valuedouble;

@@ -449,6 +449,10 @@ ab_status ab_exp_read_mat(ab_ctx *ctx, const char *path, ab_exp *e) {
            "%s: item 'meta' must be a 1 x 1 struct (got %s)", path, class_name(meta));
   for (int k = 0; k < EXM_NNUM; k++) {
     matvar_t *x = Mat_VarGetStructFieldByName(meta, ab_exp_num_name[k], 0);
+    if (k > EXM_FORMAT_VERSION && !x) {
+      e->num[k] = 0.0; /* optional: an export written before the item existed */
+      continue;
+    }
     AB_CHECK(x && x->class_type == MAT_C_DOUBLE && x->data_type == MAT_T_DOUBLE && x->dims[0] * x->dims[1] == 1 &&
                  x->data && x->nbytes >= sizeof(double),
              AB_E_INPUT, "%s: meta.%s missing or not a number", path, ab_exp_num_name[k]);

@@ -23,6 +23,7 @@ struct ab_coupling_runtime {
 };
 
 void ab_coupling_runtime_opts_default(ab_coupling_runtime_opts *o) {
+  o->start = AB_COUPLING_RUNTIME_START_PERIODIC;
   o->dpsi = 0.0;
   o->diverge_tip = 1.0;
   o->integrator = AB_COUPLING_AUTO;
@@ -70,6 +71,26 @@ static char *dir_of(ab_ctx *ctx, const char *path) {
   char *d = ab_strdup(ctx, path);
   if (d) d[sl == path ? 1 : sl - path] = '\0';
   return d;
+}
+
+/* The rotor's current (periodic) state as the start: time 0, the azimuth brought into [0, 2 pi). */
+static void start_here(ab_coupling_rotor *r) {
+  r->time = 0.0;
+  r->psi = fmod(r->psi, 2.0 * AB_PI);
+  ab_coupling_rotor_history_reset(r);
+}
+
+/* A free or governed rotor speed becomes a degree of freedom from the current state, the governor's integrator at
+ * the state's shaft torque. */
+static ab_status speed_release(ab_ctx *ctx, ab_coupling_runtime *rt) {
+  ab_status st = AB_OK;
+  if (rt->model->rotor.speed_dof != AB_INPUT_SPEED_FIXED) {
+    ab_coupling_output out;
+    AB_TRY(ab_coupling_rotor_get(ctx, rt->rot, &out));
+    AB_TRY(ab_coupling_rotor_set_speed_free(ctx, rt->rot, 1, fmax(0.0, -out.hub_fixed[5])));
+  }
+cleanup:
+  return st;
 }
 
 /* ---- definition and reduced blade from the export ---------------------------------------------------- */
@@ -126,7 +147,20 @@ static ab_status build_model(ab_ctx *ctx, const ab_exp *e, const char *path, ab_
   m->rotor.radius = num[EXM_RADIUS];
   m->rotor.omega = num[EXM_OMEGA_REF];
   m->rotor.precone = num[EXM_PRECONE_DEG] * AB_DEG;
-  m->rotor.loc = m->rotor.omega_loc = here;
+  m->rotor.loc = m->rotor.omega_loc = m->rotor.speed_dof_loc = here;
+  m->rotor.inertia = num[EXM_ROTOR_INERTIA];
+  m->rotor.gov_gain = num[EXM_GOVERNOR_GAIN];
+  m->rotor.gov_integral = num[EXM_GOVERNOR_INTEGRAL];
+  m->rotor.gov_torque_max = num[EXM_GOVERNOR_TORQUE_MAX];
+  {
+    const double sd = num[EXM_SPEED_DOF];
+    AB_CHECK(sd == AB_INPUT_SPEED_FIXED || sd == AB_INPUT_SPEED_FREE || sd == AB_INPUT_SPEED_GOVERNED, AB_E_INPUT,
+             "%s: meta.speed_dof = %g: expected 0 (fixed), 1 (free) or 2 (governed)", path, sd);
+    m->rotor.speed_dof = (int)sd;
+    AB_CHECK(sd != AB_INPUT_SPEED_GOVERNED ||
+                 (m->rotor.gov_torque_max > 0.0 && m->rotor.gov_gain >= 0.0 && m->rotor.gov_integral >= 0.0),
+             AB_E_INPUT, "%s: a governed rotor speed needs governor gains >= 0 and governor_torque_max > 0 N m", path);
+  }
   m->root.type = strcmp(e->str[EXS_ROOT_TYPE], "hinged") == 0 ? AB_INPUT_ROOT_HINGED : AB_INPUT_ROOT_CLAMPED;
   m->root.offset = num[EXM_ROOT_OFFSET];
   m->root.loc = here;
@@ -267,6 +301,12 @@ ab_status ab_coupling_runtime_load(ab_ctx *ctx, const char *path, const ab_coupl
   ab_coupling_rotor_set_flight(rt->rot, rt->model->operating.mu,
                                rt->model->operating.mu * tan(rt->model->operating.shaft_tilt));
   AB_TRY(ab_coupling_rotor_init(ctx, rt->rot, 0.0, 1));
+  if (o.start == AB_COUPLING_RUNTIME_START_PERIODIC) {
+    ab_coupling_rev rev;
+    AB_TRY(ab_coupling_rotor_periodic(ctx, rt->rot, NULL, &rev));
+    start_here(rt->rot);
+  }
+  AB_TRY(speed_release(ctx, rt));
   *out = rt;
   rt = NULL;
 cleanup:
@@ -276,6 +316,21 @@ cleanup:
 }
 
 /* ---- runtime API --------------------------------------------------------------------------------- */
+ab_status ab_coupling_runtime_trim(ab_ctx *ctx, ab_coupling_runtime *rt, double ct) {
+  ab_status st = AB_OK;
+  AB_CHECK(rt && isfinite(ct) && ct > 0.0, AB_E_USAGE, "runtime trim: the thrust coefficient must be > 0 (got %g)", ct);
+  AB_TRY(ab_coupling_rotor_set_speed_free(ctx, rt->rot, 0, 0.0));
+  ab_coupling_trim_opts to;
+  ab_coupling_trim_result tr;
+  ab_coupling_trim_opts_default(&to);
+  to.ct = ct;
+  AB_TRY(ab_coupling_trim(ctx, rt->rot, &to, &tr));
+  start_here(rt->rot);
+  AB_TRY(speed_release(ctx, rt));
+cleanup:
+  return st;
+}
+
 ab_status ab_coupling_runtime_set_omega(ab_ctx *ctx, ab_coupling_runtime *rt, double omega) {
   ab_status st = AB_OK;
   AB_CHECK(rt && isfinite(omega) && omega > 0.0, AB_E_USAGE, "runtime: rotor speed must be > 0 rad/s (got %g)", omega);

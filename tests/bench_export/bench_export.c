@@ -10,6 +10,7 @@
  *   frame_sgs    set_controls + set_hub + get + step: the frame in the other order, REFRESH (get's evaluation
  *                serves the refresh)
  *   get          get after step (cached evaluation) and get after a set (one evaluation), per call
+ *   speed        the rotor speed governed (a degree of freedom) against the fixed-speed step
  * Usage: bench_export [STEPS [CASE]] (default 20000 steps, all cases). Instructions per step: run one case under
  * callgrind at two step counts and difference the totals (the load cancels):
  *   valgrind --tool=callgrind --callgrind-out-file=/dev/null bench_export 1000 set 2>&1 | grep refs
@@ -174,6 +175,48 @@ int main(int argc, char **argv) {
           hz[k], frames, 1e6 * cpu / frames, 1e6 * cpu / (sim / ab_coupling_runtime_dt(r)),
           1e3 * ab_coupling_runtime_dt(r), sim / cpu);
     }
+  }
+  if (!only || strcmp(only, "speed") == 0) {
+    /* the rotor speed as a degree of freedom (governed, the GHM's drive-train inertia assumed 2000 kg m^2): its step
+     * against the fixed-speed step, with the default integrator (ETD-AB4; ETDRK4 with the speed free) and with
+     * ETDRK4 for both (the speed dof's own cost) */
+    ab_coupling_runtime *rg = NULL, *r4 = NULL;
+    model->rotor.speed_dof = AB_INPUT_SPEED_GOVERNED;
+    model->rotor.inertia = 2000.0;
+    model->rotor.gov_gain = 2.0e4;
+    model->rotor.gov_integral = 1.0e4;
+    model->rotor.gov_torque_max = 1.0e5;
+    ab_coupling_runtime_opts ro;
+    ab_coupling_runtime_opts_default(&ro);
+    if (ab_coupling_export_write(ctx, model, &eo, path, NULL) != AB_OK || ab_coupling_runtime_load(ctx, path, &ro, &rg))
+      goto done;
+    ro.integrator = AB_COUPLING_ETDRK4;
+    model->rotor.speed_dof = AB_INPUT_SPEED_FIXED;
+    if (ab_coupling_export_write(ctx, model, &eo, path, NULL) != AB_OK ||
+        ab_coupling_runtime_load(ctx, path, &ro, &r4) != AB_OK) {
+      ab_coupling_runtime_destroy(&rg);
+      goto done;
+    }
+    double t[3] = {INFINITY, INFINITY, INFINITY};
+    ab_coupling_runtime *rr[3] = {rt[0], r4, rg};
+    for (int k = 0; k < 3; k++)
+      for (int rep = 0; rep < 5; rep++) {
+        double cpu, wall, cpu2;
+        if (!run_case(ctx, rr[k], C_CONST, steps, &cpu, &wall, &cpu2, &sink)) {
+          ab_coupling_runtime_destroy(&rg);
+          ab_coupling_runtime_destroy(&r4);
+          goto done;
+        }
+        t[k] = fmin(t[k], cpu);
+      }
+    printf(
+        "  rotor speed free (governed, %s): %.2f us per step; fixed speed %.2f us (%s), %.2f us (etdrk4): %.2f x "
+        "the fixed-speed step, %.2f x at the same integrator; target within 10 %% of the fixed-speed step: %s\n",
+        ab_coupling_integrator_name(ab_coupling_rotor_integrator(ab_coupling_runtime_rotor(rg))), 1e6 * t[2],
+        1e6 * t[0], ab_coupling_integrator_name(ab_coupling_rotor_integrator(ab_coupling_runtime_rotor(rt[0]))),
+        1e6 * t[1], t[2] / t[0], t[2] / t[1], t[2] <= 1.1 * t[0] ? "met" : "NOT met");
+    ab_coupling_runtime_destroy(&rg);
+    ab_coupling_runtime_destroy(&r4);
   }
   rc = 0;
 done:

@@ -17,6 +17,8 @@ add_test(NAME test_mat5_check COMMAND ${AB_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/
          --work ${CMAKE_CURRENT_BINARY_DIR}/mat5)
 # the runtime per frame: ABM4 history at sampled inputs, cached get, set_omega, airfoil tables from memory
 ab_test(test_runtime SOURCES test_runtime.c LIBS ab_export ab_coupling ab_modal ab_beam ab_fem ab_aero ab_input ab_core)
+# the runtime's start: periodic by default, a trim call, a free rotor speed as in the loop
+ab_test(test_runtime_start SOURCES test_runtime_start.c LIBS ab_export ab_coupling ab_modal ab_beam ab_fem ab_aero ab_input ab_core)
 # GNU Octave as a second independent consumer (load_aeroblade.m); skipped (77) without octave-cli
 add_test(NAME test_export_octave COMMAND ${AB_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_octave.py
          --cli $<TARGET_FILE:aeroblade> --demo $<TARGET_FILE:flightmodel_demo> --examples ${AB_EXAMPLES_DIR} --work ${CMAKE_CURRENT_BINARY_DIR}/octave)

@@ -18,6 +18,14 @@
 #include "export/ab_runtime.h"
 #include "export/export_impl.h"
 
+/* the runtime started at rest, as `simulate` starts (the comparisons with the loop's own runs) */
+static const ab_coupling_runtime_opts *rest_opts(void) {
+  static ab_coupling_runtime_opts o;
+  ab_coupling_runtime_opts_default(&o);
+  o.start = AB_COUPLING_RUNTIME_START_REST;
+  return &o;
+}
+
 #define GHM AB_EXAMPLES_DIR "/ghm.yaml"
 
 static char *slurp(const char *path, long *n) {
@@ -170,9 +178,9 @@ static void test_reproduces(ab_ctx *ctx, const ab_input_model *model) {
   ab_coupling_runtime *rj = NULL, *rm = NULL;
   ab_status st = ref_create(ctx, model, 0.0, &ref);
   AB_TEST_CHECK(st == AB_OK, "reference rotor: %s", ab_test_first_error(ctx));
-  AB_TEST_CHECK(ab_coupling_runtime_load(ctx, "same.json", NULL, &rj) == AB_OK, "runtime from JSON: %s",
+  AB_TEST_CHECK(ab_coupling_runtime_load(ctx, "same.json", rest_opts(), &rj) == AB_OK, "runtime from JSON: %s",
                 ab_test_first_error(ctx));
-  AB_TEST_CHECK(ab_coupling_runtime_load(ctx, "same.mat", NULL, &rm) == AB_OK, "runtime from MAT: %s",
+  AB_TEST_CHECK(ab_coupling_runtime_load(ctx, "same.mat", rest_opts(), &rm) == AB_OK, "runtime from MAT: %s",
                 ab_test_first_error(ctx));
   if (st != AB_OK || !rj || !rm) goto done;
   const int spr = ab_coupling_rotor_steps_per_rev(ref.rot);
@@ -261,7 +269,7 @@ static void test_set_omega(ab_ctx *ctx, const ab_input_model *model) {
   ab_coupling_runtime *rt = NULL;
   ab_status st = ref_create(ctx, model, W, &ref);
   AB_TEST_CHECK(st == AB_OK, "reference rotor at 0.85 Omega: %s", ab_test_first_error(ctx));
-  AB_TEST_CHECK(ab_coupling_runtime_load(ctx, "same.json", NULL, &rt) == AB_OK, "runtime: %s",
+  AB_TEST_CHECK(ab_coupling_runtime_load(ctx, "same.json", rest_opts(), &rt) == AB_OK, "runtime: %s",
                 ab_test_first_error(ctx));
   if (st != AB_OK || !rt) goto done;
   AB_TEST_CHECK(ab_coupling_runtime_set_omega(ctx, rt, W) == AB_OK, "set_omega");
@@ -336,7 +344,7 @@ static void test_variant(ab_ctx *ctx, int kind) {
   st = ab_coupling_export_write(ctx, model, &o, file, NULL);
   AB_TEST_CHECK(st == AB_OK, "%s: export: %s", names[kind], ab_test_first_error(ctx));
   if (st == AB_OK) st = ref_create(ctx, model, 0.0, &ref);
-  if (st == AB_OK) st = ab_coupling_runtime_load(ctx, file, NULL, &rt);
+  if (st == AB_OK) st = ab_coupling_runtime_load(ctx, file, rest_opts(), &rt);
   AB_TEST_CHECK(st == AB_OK, "%s: loop and runtime: %s", names[kind], ab_test_first_error(ctx));
   if (st != AB_OK) goto done;
   if (kind == 3) {
@@ -403,7 +411,7 @@ static void test_cli_history(ab_ctx *ctx) {
   const int nrow = ab_test_read_csv("cli_hist.csv", &ncol, &hdr, &v);
   AB_TEST_CHECK(nrow == 2 * 180 + 1, "history rows %d (2 revs of 180 steps + 1)", nrow);
   ab_coupling_runtime *rt = NULL;
-  AB_TEST_CHECK(ab_coupling_runtime_load(ctx, "cli_ghm.json", NULL, &rt) == AB_OK, "runtime: %s",
+  AB_TEST_CHECK(ab_coupling_runtime_load(ctx, "cli_ghm.json", rest_opts(), &rt) == AB_OK, "runtime: %s",
                 ab_test_first_error(ctx));
   if (nrow > 0 && rt) {
     static const char *cols[6] = {"hub_Fx", "hub_Fy", "hub_Fz", "hub_Mx", "hub_My", "hub_Mz"};
@@ -436,7 +444,7 @@ static void test_cli_history(ab_ctx *ctx) {
 static int load_outcome(ab_ctx *ctx, const char *path, const ab_coupling_output *good, int *failed) {
   ab_coupling_runtime *rt = NULL;
   ab_ctx_clear(ctx);
-  const ab_status st = ab_coupling_runtime_load(ctx, path, NULL, &rt);
+  const ab_status st = ab_coupling_runtime_load(ctx, path, rest_opts(), &rt);
   int ok;
   if (st != AB_OK) {
     *failed = 1;
@@ -467,9 +475,9 @@ static void test_corrupt(ab_ctx *ctx, const char *good_path, int is_json) {
   ab_coupling_runtime *rt = NULL;
   AB_TEST_CHECK(b && n > 1000, "read %s (%ld bytes)", good_path, n);
   if (!b) return;
-  AB_TEST_CHECK(
-      ab_coupling_runtime_load(ctx, good_path, NULL, &rt) == AB_OK && ab_coupling_runtime_get(ctx, rt, &good) == AB_OK,
-      "good export loads");
+  AB_TEST_CHECK(ab_coupling_runtime_load(ctx, good_path, rest_opts(), &rt) == AB_OK &&
+                    ab_coupling_runtime_get(ctx, rt, &good) == AB_OK,
+                "good export loads");
   ab_coupling_runtime_destroy(&rt);
   const char *bad = is_json ? "bad.json" : "bad.mat";
   /* truncations */
@@ -544,7 +552,7 @@ static void test_wrong_types(ab_ctx *ctx, const char *good_path) {
     fclose(f);
     ab_coupling_runtime *rt = NULL;
     ab_ctx_clear(ctx);
-    const ab_status st = ab_coupling_runtime_load(ctx, "typed.json", NULL, &rt);
+    const ab_status st = ab_coupling_runtime_load(ctx, "typed.json", rest_opts(), &rt);
     AB_TEST_CHECK(st == AB_E_INPUT && rt == NULL && ab_test_has_message(ctx, cases[i].msg) &&
                       ab_test_has_message(ctx, "typed.json"),
                   "wrong type %zu: expected \"%s\", got %s \"%s\"", i, cases[i].msg, ab_status_name(st),
@@ -553,17 +561,17 @@ static void test_wrong_types(ab_ctx *ctx, const char *good_path) {
   }
   ab_ctx_clear(ctx);
   ab_coupling_runtime *rt = NULL;
-  AB_TEST_CHECK(ab_coupling_runtime_load(ctx, "no_such_export.json", NULL, &rt) == AB_E_IO &&
+  AB_TEST_CHECK(ab_coupling_runtime_load(ctx, "no_such_export.json", rest_opts(), &rt) == AB_E_IO &&
                     ab_test_has_message(ctx, "no_such_export.json: cannot open the export file"),
                 "missing file: %s", ab_test_first_error(ctx));
   ab_ctx_clear(ctx);
   spit("empty.json", "", 0);
-  AB_TEST_CHECK(ab_coupling_runtime_load(ctx, "empty.json", NULL, &rt) == AB_E_INPUT &&
+  AB_TEST_CHECK(ab_coupling_runtime_load(ctx, "empty.json", rest_opts(), &rt) == AB_E_INPUT &&
                     ab_test_has_message(ctx, "empty.json: empty file: not an aeroblade export"),
                 "empty file: %s", ab_test_first_error(ctx));
   ab_ctx_clear(ctx);
   spit("short.mat", "MATLAB 5.0", 10);
-  AB_TEST_CHECK(ab_coupling_runtime_load(ctx, "short.mat", NULL, &rt) == AB_E_INPUT &&
+  AB_TEST_CHECK(ab_coupling_runtime_load(ctx, "short.mat", rest_opts(), &rt) == AB_E_INPUT &&
                     ab_test_has_message(ctx, "neither JSON nor a MAT v5 file"),
                 "10-byte file: %s", ab_test_first_error(ctx));
   ab_ctx_clear(ctx);
@@ -652,7 +660,7 @@ static void test_validate(ab_ctx *ctx) {
     ab_status st = ab_exp_write_json(ctx, &e, "edited.json");
     ab_exp_clear(&e);
     ab_coupling_runtime *rt = NULL;
-    if (st == AB_OK) st = ab_coupling_runtime_load(ctx, "edited.json", NULL, &rt);
+    if (st == AB_OK) st = ab_coupling_runtime_load(ctx, "edited.json", rest_opts(), &rt);
     if (msg[c])
       AB_TEST_CHECK(st == AB_E_INPUT && rt == NULL && ab_test_has_message(ctx, msg[c]),
                     "content check %d: expected \"%s\", got %s \"%s\"", c, msg[c], ab_status_name(st),
@@ -702,7 +710,7 @@ static void test_alloc_fail(ab_ctx *ctx) {
     ab_coupling_runtime *rt = NULL;
     ab_ctx_clear(ctx);
     ab_ctx_set_alloc_fail(ctx, k, 0);
-    const ab_status st = ab_coupling_runtime_load(ctx, "same.json", NULL, &rt);
+    const ab_status st = ab_coupling_runtime_load(ctx, "same.json", rest_opts(), &rt);
     ab_ctx_set_alloc_fail(ctx, 0, 0);
     ab_coupling_runtime_destroy(&rt);
     if (st == AB_OK) break;
@@ -726,7 +734,7 @@ static void test_tmpdir(ab_ctx *ctx) {
   setenv("TMPDIR", "no_such_tmp_dir", 1);
   ab_coupling_runtime *rt = NULL;
   ab_ctx_clear(ctx);
-  const ab_status st = ab_coupling_runtime_load(ctx, "same.json", NULL, &rt);
+  const ab_status st = ab_coupling_runtime_load(ctx, "same.json", rest_opts(), &rt);
   AB_TEST_CHECK(st == AB_OK && rt != NULL, "unusable TMPDIR: the load needs none: %s \"%s\"", ab_status_name(st),
                 ab_test_first_error(ctx));
   ab_coupling_runtime_destroy(&rt);

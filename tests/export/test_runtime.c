@@ -19,6 +19,14 @@
 #include "export/ab_runtime.h"
 #include "export/export_impl.h"
 
+/* the runtime started at rest, as `simulate` starts (the comparisons with the loop's own runs) */
+static const ab_coupling_runtime_opts *rest_opts(void) {
+  static ab_coupling_runtime_opts o;
+  ab_coupling_runtime_opts_default(&o);
+  o.start = AB_COUPLING_RUNTIME_START_REST;
+  return &o;
+}
+
 #define GHM AB_EXAMPLES_DIR "/ghm.yaml"
 #define EXPORT "rt_ghm.json"
 
@@ -60,6 +68,7 @@ static void test_get_cache(ab_ctx *ctx, ab_coupling_integrator integ) {
   ab_coupling_runtime *rt = NULL;
   ab_coupling_runtime_opts o;
   ab_coupling_runtime_opts_default(&o);
+  o.start = AB_COUPLING_RUNTIME_START_REST;
   o.integrator = integ;
   ab_ctx_clear(ctx);
   AB_TEST_CHECK(ab_coupling_runtime_load(ctx, EXPORT, &o, &rt) == AB_OK, "runtime: %s", ab_test_first_error(ctx));
@@ -117,6 +126,7 @@ static void test_get_no_side_effect(ab_ctx *ctx) {
       ab_coupling_runtime *ra = NULL, *rb = NULL;
       ab_coupling_runtime_opts o;
       ab_coupling_runtime_opts_default(&o);
+      o.start = AB_COUPLING_RUNTIME_START_REST;
       o.integrator = ig ? AB_COUPLING_RK4 : AB_COUPLING_ABM4;
       o.input_history = pol[p];
       ab_ctx_clear(ctx);
@@ -188,6 +198,7 @@ static int run(ab_ctx *ctx, const run_spec *sp, double dpsi0, int spr, double *h
   ab_coupling_runtime *rt = NULL;
   ab_coupling_runtime_opts o;
   ab_coupling_runtime_opts_default(&o);
+  o.start = AB_COUPLING_RUNTIME_START_REST;
   o.dpsi = dpsi0 / sp->sub;
   o.integrator = sp->integ;
   o.input_history = sp->policy;
@@ -232,7 +243,7 @@ static double window_err(const double *a, const double *b, int spr) {
 static void test_input_history(ab_ctx *ctx) {
   ab_coupling_runtime *rt = NULL;
   ab_ctx_clear(ctx);
-  if (ab_coupling_runtime_load(ctx, EXPORT, NULL, &rt) != AB_OK) {
+  if (ab_coupling_runtime_load(ctx, EXPORT, rest_opts(), &rt) != AB_OK) {
     AB_TEST_CHECK(0, "runtime: %s", ab_test_first_error(ctx));
     return;
   }
@@ -387,7 +398,8 @@ static int same_block(const ab_input_c81_block *a, const ab_input_c81_block *b) 
 static void test_tables_bitwise(ab_ctx *ctx, const ab_input_model *model) {
   ab_coupling_runtime *rt = NULL;
   ab_ctx_clear(ctx);
-  AB_TEST_CHECK(ab_coupling_runtime_load(ctx, EXPORT, NULL, &rt) == AB_OK, "runtime: %s", ab_test_first_error(ctx));
+  AB_TEST_CHECK(ab_coupling_runtime_load(ctx, EXPORT, rest_opts(), &rt) == AB_OK, "runtime: %s",
+                ab_test_first_error(ctx));
   if (!rt) return;
   const ab_input_aero *ra = &ab_coupling_runtime_rotor(rt)->model->aero;
   AB_TEST_CHECK(ra->tables != NULL && ra->n_airfoils == model->aero.n_airfoils,
@@ -440,7 +452,7 @@ static void test_angles_as_read(ab_ctx *ctx) {
   ab_status st = ab_exp_write_json(ctx, &e, "rt_angles.json");
   ab_exp_clear(&e);
   ab_coupling_runtime *rt = NULL;
-  if (st == AB_OK) st = ab_coupling_runtime_load(ctx, "rt_angles.json", NULL, &rt);
+  if (st == AB_OK) st = ab_coupling_runtime_load(ctx, "rt_angles.json", rest_opts(), &rt);
   AB_TEST_CHECK(st == AB_OK && rt, "export with edited CL angles loads: %s", ab_test_first_error(ctx));
   if (rt) {
     const ab_input_c81 *m = ab_coupling_runtime_rotor(rt)->model->aero.tables[0];
@@ -585,8 +597,8 @@ static void test_advance(ab_ctx *ctx) {
   ab_coupling_runtime *a = NULL, *b = NULL;
   ab_coupling_output oa, ob;
   ab_ctx_clear(ctx);
-  int ok = ab_coupling_runtime_load(ctx, EXPORT, NULL, &a) == AB_OK &&
-           ab_coupling_runtime_load(ctx, EXPORT, NULL, &b) == AB_OK;
+  int ok = ab_coupling_runtime_load(ctx, EXPORT, rest_opts(), &a) == AB_OK &&
+           ab_coupling_runtime_load(ctx, EXPORT, rest_opts(), &b) == AB_OK;
   AB_TEST_CHECK(ok, "two runtimes: %s", ab_test_first_error(ctx));
   if (!ok) goto done;
   const double h0 = ab_coupling_runtime_dt(a);
@@ -631,7 +643,7 @@ int main(int argc, char **argv) {
   if (argc == 3 && strcmp(argv[1], "--load-only") == 0) {
     ab_coupling_runtime *rt = NULL;
     (void)access("aeroblade-strace-begin", F_OK); /* markers for test_strace */
-    const ab_status st = ab_coupling_runtime_load(ctx, argv[2], NULL, &rt);
+    const ab_status st = ab_coupling_runtime_load(ctx, argv[2], rest_opts(), &rt);
     (void)access("aeroblade-strace-end", F_OK);
     ab_coupling_runtime_destroy(&rt);
     ab_ctx_destroy(&ctx);

@@ -6,6 +6,14 @@
 // clang-format on
 #include "export/ab_runtime.h"
 
+/* the runtime started at rest: the loader under test, without a periodic solve per input */
+static const ab_coupling_runtime_opts *rest_opts(void) {
+  static ab_coupling_runtime_opts o;
+  ab_coupling_runtime_opts_default(&o);
+  o.start = AB_COUPLING_RUNTIME_START_REST;
+  return &o;
+}
+
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   ab_ctx *ctx = NULL;
@@ -14,7 +22,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   ab_status st;
   fuzz_write("export.bin", data, size, path, sizeof path);
   if (ab_ctx_create(&ctx) != AB_OK) abort();
-  st = ab_coupling_runtime_load(ctx, path, NULL, &rt);
+  st = ab_coupling_runtime_load(ctx, path, rest_opts(), &rt);
   fuzz_check_status(ctx, st);
   if ((st == AB_OK) != (rt != NULL)) abort();
   if (rt) {

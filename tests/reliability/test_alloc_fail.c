@@ -22,6 +22,14 @@
 #include "input/ab_input.h"
 #include "modal/ab_modal.h"
 
+/* the runtime started at rest: the loader under test, without a periodic solve per input */
+static const ab_coupling_runtime_opts *rest_opts(void) {
+  static ab_coupling_runtime_opts o;
+  ab_coupling_runtime_opts_default(&o);
+  o.start = AB_COUPLING_RUNTIME_START_REST;
+  return &o;
+}
+
 /* the loop gives up (and fails) beyond this many allocations in one path: a guard against a path that
  * allocates without bound, far above any path here (the largest, the sweep, makes a few hundred) */
 #define MAX_ALLOCS 20000
@@ -396,7 +404,7 @@ static ab_status p_export_write(ab_ctx *ctx, void *arg) {
 static ab_status p_runtime_load(ab_ctx *ctx, void *arg) {
   ab_status st = AB_OK;
   ab_coupling_runtime *rt = NULL;
-  AB_TRY(ab_coupling_runtime_load(ctx, (const char *)arg, NULL, &rt));
+  AB_TRY(ab_coupling_runtime_load(ctx, (const char *)arg, rest_opts(), &rt));
   AB_TRY(ab_coupling_runtime_step(ctx, rt));
 cleanup:
   ab_coupling_runtime_destroy(&rt);

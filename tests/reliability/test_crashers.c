@@ -21,6 +21,14 @@
 #include "export/ab_runtime.h"
 #include "input/ab_input.h"
 
+/* the runtime started at rest: the loader under test, without a periodic solve per input */
+static const ab_coupling_runtime_opts *rest_opts(void) {
+  static ab_coupling_runtime_opts o;
+  ab_coupling_runtime_opts_default(&o);
+  o.start = AB_COUPLING_RUNTIME_START_REST;
+  return &o;
+}
+
 #define MAX_FILES 256
 
 /* LeakSanitizer's check on demand (present in sanitizer builds only): the child ends with _exit(), which skips the
@@ -114,7 +122,7 @@ static int read_one(const char *name) {
     ab_input_sections_clear(&s);
   } else if (strcmp(x, "mat") == 0 || strcmp(x, "json") == 0) {
     ab_coupling_runtime *rt = NULL;
-    st = ab_coupling_runtime_load(ctx, name, NULL, &rt);
+    st = ab_coupling_runtime_load(ctx, name, rest_opts(), &rt);
     object = rt != NULL;
     ab_coupling_runtime_destroy(&rt);
   } else {
