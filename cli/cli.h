@@ -82,6 +82,17 @@ int ab_cli_trim(ab_ctx *ctx, ab_cli_args *args, const ab_cli_common *common);
 int ab_cli_export(ab_ctx *ctx, ab_cli_args *args, const ab_cli_common *common);
 int ab_cli_stability(ab_ctx *ctx, ab_cli_args *args, const ab_cli_common *common);
 int ab_cli_linearize(ab_ctx *ctx, ab_cli_args *args, const ab_cli_common *common);
+/* The operating point of `linearize` and `export --linear` from the options --ct X | --collective DEG and --mu X
+ * (consumed from args; the model's trim or operating block otherwise): the rotor at its trimmed (or fixed-collective)
+ * periodic state, *tr its controls and averages, *trimmed 1 when trimmed (*ct its target). `cmd` names the command in
+ * messages. */
+struct ab_coupling_blade;
+struct ab_coupling_trim_result;
+struct ab_coupling_rotor;
+struct ab_input_model;
+ab_status ab_cli_operating_point(ab_ctx *ctx, ab_cli_args *args, const char *cmd, const struct ab_input_model *model,
+                                 const struct ab_coupling_blade *bl, struct ab_coupling_rotor **rot,
+                                 struct ab_coupling_trim_result *tr, int *trimmed, double *ct, double *mu);
 int ab_cli_sweep_command(ab_ctx *ctx, ab_cli_args *args,
                          const ab_cli_common *common); /* `sweep` (ab_cli_sweep is fan/hstudy's MAC sweep) */
 

@@ -57,6 +57,9 @@ cleanup:
 int ab_cli_export(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
   ab_status st = AB_OK;
   ab_input_model *model = NULL;
+  ab_coupling_blade *bl = NULL;
+  ab_coupling_rotor *rot = NULL;
+  ab_coupling_lti *lti = NULL;
   ab_coupling_export_opts eo;
   const char *fmt = NULL, *file = NULL;
   char buf[4096];
@@ -65,7 +68,7 @@ int ab_cli_export(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
   ab_coupling_export_opts_default(&eo);
   const int rf = ab_cli_opt_str(a, "format", &fmt), ro = ab_cli_opt_str(a, "o", &file);
   const int rn = ab_cli_opt_int(ctx, a, "modes", &modes);
-  const int so = ab_cli_flag(a, "structure-only");
+  const int so = ab_cli_flag(a, "structure-only"), lin = ab_cli_flag(a, "linear");
   double rpm = 0.0;
   const int rr = ab_cli_opt_double(ctx, a, "rpm", &rpm);
   const char *path = ab_cli_positional(a, 0);
@@ -75,7 +78,7 @@ int ab_cli_export(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
   }
   AB_CHECK(path, AB_E_USAGE,
            "export: missing MODEL (usage: aeroblade export MODEL --format mat|json|elastodyn -o FILE [--modes N] "
-           "[--structure-only] [--rpm X])");
+           "[--structure-only] [--rpm X] [--linear [--ct X | --collective DEG] [--mu X]])");
   AB_CHECK(ro && file, AB_E_USAGE, "export: missing -o FILE (the export file to write)");
   AB_CHECK(rf == 0 || (fmt && (strcmp(fmt, "mat") == 0 || strcmp(fmt, "json") == 0 || strcmp(fmt, "elastodyn") == 0)),
            AB_E_USAGE, "export: --format must be mat, json or elastodyn, got \"%s\"", fmt ? fmt : "");
@@ -84,6 +87,23 @@ int ab_cli_export(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
     /* from the file name, else MAT */
     const size_t n = strlen(file);
     fmt = n >= 5 && strcmp(file + n - 5, ".json") == 0 ? "json" : "mat";
+  }
+  AB_CHECK(!(lin && (so || strcmp(fmt, "elastodyn") == 0)), AB_E_USAGE,
+           "export: --linear adds the aeroelastic linear model, which needs the aerodynamics: not with "
+           "--structure-only or --format elastodyn");
+  if (lin) {
+    ab_coupling_trim_result tr;
+    int trimmed = 0;
+    double ct = 0.0, mu = 0.0;
+    AB_TRY(ab_input_model_read(ctx, path, &model));
+    AB_TRY(ab_coupling_blade_build(ctx, model, NULL, modes, 0.0, 0.0, &bl));
+    AB_TRY(ab_cli_operating_point(ctx, a, "export --linear", model, bl, &rot, &tr, &trimmed, &ct, &mu));
+    if (ab_cli_unused(ctx, a)) {
+      st = AB_E_USAGE;
+      goto cleanup;
+    }
+    AB_TRY(ab_coupling_lti_build(ctx, rot, NULL, &lti));
+    eo.linear = lti;
   }
   if (ab_cli_unused(ctx, a)) {
     st = AB_E_USAGE;
@@ -103,7 +123,7 @@ int ab_cli_export(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
   eo.format = strcmp(fmt, "json") == 0 ? AB_COUPLING_EXPORT_JSON : AB_COUPLING_EXPORT_MAT;
   eo.n_modes = modes;
   eo.structure_only = so;
-  AB_TRY(ab_input_model_read(ctx, path, &model));
+  if (!model) AB_TRY(ab_input_model_read(ctx, path, &model));
   const char *out = ab_cli_out_path(c, file, buf, sizeof buf);
   AB_TRY(ab_coupling_export_write(ctx, model, &eo, out, &info));
   ab_cli_wrote(c, out);
@@ -117,13 +137,23 @@ int ab_cli_export(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
       cJSON_AddNumberToObject(j, "modes", n);
       cJSON_AddNumberToObject(j, "states", 2 * n);
       cJSON_AddBoolToObject(j, "structure_only", so);
+      if (lti) {
+        cJSON_AddNumberToObject(j, "linear_states", lti->nx);
+        cJSON_AddBoolToObject(j, "linear_time_averaged", lti->averaged);
+      }
       ab_cli_json_print_model(c, path, model, j);
     } else {
       printf("export %s: %d modes, %d states (x = [q; q']), %s%s written to %s\n", path, n, 2 * n,
              eo.format == AB_COUPLING_EXPORT_JSON ? "JSON" : "MAT v5", so ? " (structure only)" : "", out);
+      if (lti)
+        printf("  with the aeroelastic linear model: %d states, %d inputs, %d outputs (lti_A .. lti_D), %s\n", lti->nx,
+               lti->nu, lti->no, lti->averaged ? "time-averaged over the periodic orbit" : "exact (hover)");
     }
   }
 cleanup:
+  ab_coupling_lti_destroy(&lti);
+  ab_coupling_rotor_destroy(&rot);
+  ab_coupling_blade_destroy(&bl);
   ab_input_model_destroy(&model);
   return st == AB_OK ? 0 : ab_status_exit_code(st);
 }

@@ -454,6 +454,41 @@ typedef struct ab_coupling_derivs {
 ab_status ab_coupling_derivatives(ab_ctx *ctx, ab_coupling_rotor *rotor, const ab_coupling_deriv_opts *opts,
                                   ab_coupling_derivs *out);
 
+/* ---- the aeroelastic linear time-invariant model (coupling/linearize.c) ---------------------------------------------
+ * x' = A x + B u, y = C x + D u about the rotor's periodic state at its controls, flight condition and (fixed) rotor
+ * speed (docs/theory.md "Linear model"): x the blade modal states in multiblade coordinates (per group: collective,
+ * cos1, sin1, ..., differential; per kept mode its displacement, then the rates), the dynamic inflow states (the
+ * uniform momentum inflow is algebraic: re-equilibrated with the loads, no state) and the body states; u the first nine
+ * inputs of the derivatives (u, v, w, p, q, r, theta_0, theta_1c, theta_1s; SI, rad); y the hub loads X, Y, Z, L, M, N
+ * (fixed hub frame, about the rotor centre), the shaft torque Q and the tip-path plane beta_0, beta_1c, beta_1s (rad:
+ * the multiblade tip flap over the span). Jacobians by central differences (fd_step of each state class's scale,
+ * input_step of the tip speed, Omega or 1 rad); the hover of an axisymmetric rotor gives a constant multiblade system
+ * (one azimuth: exact); otherwise the multiblade matrices are averaged over the periodic orbit's steps of one period
+ * (1/Nb revolution for identical blades): time-averaged, `averaged` = 1. The rotor is left at its periodic state. */
+#define AB_COUPLING_LTI_NIN 9
+#define AB_COUPLING_LTI_NOUT 10
+const char *ab_coupling_lti_input_name(int i);
+const char *ab_coupling_lti_output_name(int i);
+typedef struct ab_coupling_lti_opts {
+  double fd_step;                     /* states (default 1e-6) */
+  double input_step;                  /* inputs (default 1e-4) */
+  ab_coupling_periodic_opts periodic; /* the periodic state */
+} ab_coupling_lti_opts;
+void ab_coupling_lti_opts_default(ab_coupling_lti_opts *o);
+typedef struct ab_coupling_lti {
+  int nx, nu, no;                  /* states, inputs, outputs */
+  double *A, *B, *C, *D;           /* column-major nx x nx, nx x nu, no x nx, no x nu */
+  char (*state_names)[48];         /* nx names */
+  double y0[AB_COUPLING_LTI_NOUT]; /* the outputs at the operating point (orbit average) */
+  double omega, mu;                /* rad/s, advance ratio */
+  ab_coupling_controls controls;
+  int averaged; /* 1: time-averaged over the orbit (forward flight or not axisymmetric); 0: exact (hover) */
+  int samples;  /* azimuths of the average */
+} ab_coupling_lti;
+ab_status ab_coupling_lti_build(ab_ctx *ctx, ab_coupling_rotor *rotor, const ab_coupling_lti_opts *opts,
+                                ab_coupling_lti **lti);
+void ab_coupling_lti_destroy(ab_coupling_lti **lti);
+
 /* ---- autorotation (coupling/autorotation.c) ----------------------------------------------------------------------
  * The rotor speed at which the mean aerodynamic shaft torque of the periodic state vanishes, at the rotor's controls,
  * airspeed V [m/s] and disk angle of attack alpha [rad] (positive: flow up through the disk; pi/2: vertical descent at

@@ -149,8 +149,11 @@ ab_status ab_coupling_rotor_set_step(ab_ctx *ctx, ab_coupling_rotor *r, double d
 int ab_coupling_axisym_hover(const ab_coupling_rotor *r);
 
 /* Multiblade coordinates (stability.c): T (ny x ny, column-major) with rotating state z = T(psi) zhat, zhat = [per
- * group (collective, cyclic cos / sin pairs, differential): qhat, qhat'; inflow, body], and Td = dT/dt (Omega d/dpsi). */
+ * group (collective, cyclic cos / sin pairs, differential): qhat, qhat'; inflow, body], and Td = dT/dt (Omega d/dpsi).
+ */
 void ab_coupling_mbc_matrices(const ab_coupling_rotor *r, double psi, double *T, double *Td);
+/* Label of kept blade mode i ("1F", "2L", "1T": its dominant tip deflection, numbered by frequency). */
+void ab_coupling_blade_label(const ab_coupling_rotor *r, int i, char *out, size_t len);
 
 /* Forget the multistep history and the evaluation cache (after a change of state; ab_coupling_rotor_restart). */
 void ab_coupling_rotor_history_reset(ab_coupling_rotor *r);

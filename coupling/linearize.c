@@ -2,7 +2,9 @@
  * response to a small steady change of each input, blade and inflow states re-equilibrated (docs/theory.md
  * "Rotor derivatives").
  * SPDX-License-Identifier: GPL-2.0-or-later */
+#include <lapacke.h>
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "coupling/coupling_impl.h"
@@ -27,11 +29,24 @@ typedef struct base_point {
   double mu, lambda_free, omega;
 } base_point;
 
-static void restore(ab_ctx *ctx, ab_coupling_rotor *r, const base_point *b, const double *y0) {
+/* The rotor's current inputs as the base point. */
+static void base_get(const ab_coupling_rotor *r, base_point *b) {
+  ab_coupling_rotor_get_controls(r, &b->c);
+  b->hub = r->hub;
+  b->has_hub = r->has_hub;
+  b->mu = r->mu;
+  b->lambda_free = r->lambda_free;
+  b->omega = r->Omega;
+}
+
+static void restore_inputs(ab_ctx *ctx, ab_coupling_rotor *r, const base_point *b) {
   ab_coupling_rotor_set_controls(r, &b->c);
   ab_coupling_rotor_set_hub(r, b->has_hub ? &b->hub : NULL);
   ab_coupling_rotor_set_flight(r, b->mu, b->lambda_free);
   if (r->Omega != b->omega) (void)ab_coupling_rotor_set_omega(ctx, r, b->omega);
+}
+static void restore(ab_ctx *ctx, ab_coupling_rotor *r, const base_point *b, const double *y0) {
+  restore_inputs(ctx, r, b);
   ab_coupling_rotor_state_set(r, y0);
 }
 
@@ -112,12 +127,7 @@ ab_status ab_coupling_derivatives(ab_ctx *ctx, ab_coupling_rotor *r, const ab_co
   else
     ab_coupling_deriv_opts_default(&o);
   memset(out, 0, sizeof *out);
-  ab_coupling_rotor_get_controls(r, &b.c);
-  b.hub = r->hub;
-  b.has_hub = r->has_hub;
-  b.mu = r->mu;
-  b.lambda_free = r->lambda_free;
-  b.omega = r->Omega;
+  base_get(r, &b);
   AB_ALLOC(y0, r->ny);
   /* the base periodic state and its averages */
   {
@@ -149,5 +159,283 @@ ab_status ab_coupling_derivatives(ab_ctx *ctx, ab_coupling_rotor *r, const ab_co
 cleanup:
   if (r && y0) restore(ctx, r, &b, y0);
   ab_free(y0);
+  return st;
+}
+
+/* ---- the aeroelastic linear time-invariant model ----------------------------------------------------------------- */
+static const char *const lti_out_names[AB_COUPLING_LTI_NOUT] = {"X", "Y", "Z",      "L",       "M",
+                                                                "N", "Q", "beta_0", "beta_1c", "beta_1s"};
+const char *ab_coupling_lti_input_name(int i) { return i >= 0 && i < AB_COUPLING_LTI_NIN ? in_names[i] : "?"; }
+const char *ab_coupling_lti_output_name(int i) { return i >= 0 && i < AB_COUPLING_LTI_NOUT ? lti_out_names[i] : "?"; }
+
+void ab_coupling_lti_opts_default(ab_coupling_lti_opts *o) {
+  o->fd_step = 1e-6;
+  o->input_step = 1e-4;
+  ab_coupling_periodic_opts_default(&o->periodic);
+}
+
+void ab_coupling_lti_destroy(ab_coupling_lti **m) {
+  if (!m || !*m) return;
+  ab_free((*m)->A);
+  ab_free((*m)->B);
+  ab_free((*m)->C);
+  ab_free((*m)->D);
+  ab_free((*m)->state_names);
+  ab_free(*m);
+  *m = NULL;
+}
+
+/* The outputs of the lti model at the rotor's current state and inputs: hub loads (fixed frame), the shaft torque and
+ * the tip-path plane (multiblade flap of the tip over the span). */
+static void lti_outputs(const ab_coupling_rotor *r, const ab_coupling_output *o, double *g) {
+  const double span = r->R - r->e;
+  for (int d = 0; d < 6; d++) g[d] = o->hub_fixed[d];
+  g[6] = -o->hub_fixed[5];
+  g[7] = g[8] = g[9] = 0.0;
+  for (int b = 0; b < r->nb; b++) {
+    const double psib = o->psi + 2.0 * AB_PI * b / r->nb, beta = o->tip_w[b] / span;
+    g[7] += beta / r->nb;
+    g[8] += 2.0 * beta * cos(psib) / r->nb;
+    g[9] += 2.0 * beta * sin(psib) / r->nb;
+  }
+  if (r->nb == 1) g[8] = g[9] = 0.0; /* one blade: no tip-path plane */
+}
+
+/* One evaluation at azimuth psi, state y and input i changed by d (i < 0: none): the state derivative into f (ny), the
+ * outputs into g, and for the algebraic uniform inflow the residual of its momentum balance into a (ni; NULL without
+ * it). The rotor's inputs are restored by the caller. */
+static ab_status lti_eval(ab_ctx *ctx, ab_coupling_rotor *r, const base_point *bp, double psi, const double *y, int i,
+                          double d, double *f, double *g, double *a) {
+  ab_status st = AB_OK;
+  ab_coupling_output o;
+  if (i >= 0) AB_TRY(apply(ctx, r, bp, i, d));
+  ab_coupling_rotor_state_set(r, y);
+  r->psi = psi;
+  AB_TRY(ab_coupling_rotor_get(ctx, r, &o));
+  memcpy(f, r->k1, (size_t)r->ny * sizeof *f);
+  lti_outputs(r, &o, g);
+  if (a) {
+    const int pos = r->ct_aero > 0.0;
+    AB_TRY(
+        ab_coupling_inflow_steady(ctx, r, pos ? r->ct_aero : 0.0, pos ? r->cmx_aero : 0.0, pos ? r->cmy_aero : 0.0, a));
+    for (int k = 0; k < r->ni; k++) a[k] -= y[2 * r->n * r->nb + k];
+  }
+  if (i >= 0) restore_inputs(ctx, r, bp);
+cleanup:
+  return st;
+}
+
+ab_status ab_coupling_lti_build(ab_ctx *ctx, ab_coupling_rotor *r, const ab_coupling_lti_opts *opts,
+                                ab_coupling_lti **out) {
+  ab_status st = AB_OK;
+  ab_coupling_lti_opts o;
+  ab_coupling_lti *m = NULL;
+  base_point bp;
+  double *orbit = NULL, *psis = NULL, *J = NULL, *T = NULL, *Td = NULL, *W = NULL, *X = NULL, *fp = NULL, *fm = NULL;
+  lapack_int *ipiv = NULL;
+  AB_CHECK(r && out, AB_E_USAGE, "ab_coupling_lti_build: NULL argument");
+  AB_CHECK(!r->sp_on, AB_E_USAGE, "the linear model is built at a fixed rotor speed: the rotor speed is free");
+  *out = NULL;
+  if (opts)
+    o = *opts;
+  else
+    ab_coupling_lti_opts_default(&o);
+  base_get(r, &bp);
+  const int ny = r->ny, nq = 2 * r->n * r->nb, ni = r->ni, alg = r->inflow_uniform ? ni : 0;
+  const int nx = ny - alg, nu = AB_COUPLING_LTI_NIN, no = AB_COUPLING_LTI_NOUT;
+  /* columns of J: the ny states then the nu inputs; rows: f (ny), g (no), the algebraic residual (alg) */
+  const int nr = ny + no + alg, nc = ny + nu;
+  /* the periodic orbit, sampled at every step of one period in the fixed frame: 1/Nb revolution for identical blades,
+   * a single azimuth in the hover of an axisymmetric rotor (the multiblade system is constant: exact) */
+  AB_TRY(ab_coupling_rotor_periodic(ctx, r, &o.periodic, &(ab_coupling_rev){0}));
+  const int axisym = ab_coupling_axisym_hover(r);
+  const int ns = axisym ? 1 : (!r->blades_differ && r->spr % r->nb == 0 ? r->spr / r->nb : r->spr);
+  AB_ALLOC(orbit, (size_t)ns * (size_t)ny);
+  AB_ALLOC(psis, ns);
+  for (int j = 0; j < ns; j++) {
+    psis[j] = r->psi;
+    ab_coupling_rotor_state_get(r, orbit + (size_t)j * ny);
+    if (j + 1 < ns) AB_TRY(ab_coupling_rotor_step(ctx, r));
+  }
+  AB_ALLOC(m, 1);
+  m->nx = nx;
+  m->nu = nu;
+  m->no = no;
+  m->samples = ns;
+  m->averaged = !axisym;
+  AB_ALLOC(m->A, (size_t)nx * nx);
+  AB_ALLOC(m->B, (size_t)nx * nu);
+  AB_ALLOC(m->C, (size_t)no * nx);
+  AB_ALLOC(m->D, (size_t)no * nu);
+  AB_ALLOC(m->state_names, nx);
+  AB_ALLOC(J, (size_t)nr * nc);
+  AB_ALLOC(T, (size_t)ny * ny);
+  AB_ALLOC(Td, (size_t)ny * ny);
+  AB_ALLOC(W, (size_t)ny * (ny + nu));
+  AB_ALLOC(X, (size_t)ny * ny);
+  AB_ALLOC(fp, nr);
+  AB_ALLOC(fm, nr);
+  AB_ALLOC(ipiv, ny);
+  /* difference steps: fd_step of each state class's scale (modal displacements, rates, inflow, body), input_step of
+   * the tip speed (velocities), of Omega (rates) or in rad (controls) */
+  double sq = r->q_floor, sv = r->Omega * r->q_floor, sx = 1e-6, sz = 1e-6;
+  for (int j = 0; j < ns; j++) {
+    const double *y = orbit + (size_t)j * ny;
+    for (int b = 0; b < r->nb; b++)
+      for (int i = 0; i < r->n; i++) {
+        sq = fmax(sq, fabs(y[b * 2 * r->n + i]));
+        sv = fmax(sv, fabs(y[b * 2 * r->n + r->n + i]));
+      }
+    for (int k = nq; k < nq + ni; k++) sx = fmax(sx, fabs(y[k]));
+    for (int k = r->zoff; k < ny; k++) sz = fmax(sz, fabs(y[k]));
+  }
+  sv = fmax(sv, r->Omega * sq);
+  for (int j = 0; j < ns; j++) {
+    const double *y0 = orbit + (size_t)j * ny;
+    double *y = X; /* the perturbed state (X is free until the multiblade transform) */
+    for (int c = 0; c < nc; c++) {
+      const int in = c - ny;
+      double h;
+      if (c < ny) {
+        const double s = c < nq ? ((c / r->n) % 2 ? sv : sq) : (c < nq + ni ? sx : sz);
+        h = o.fd_step * fmax(s, fabs(y0[c]));
+      } else {
+        h = o.input_step * (in < 3 ? r->Omega * r->R : (in < 6 ? r->Omega : 1.0));
+      }
+      for (int sgn = 0; sgn < 2; sgn++) {
+        double *v = sgn ? fm : fp;
+        const double dd = sgn ? -h : h;
+        memcpy(y, y0, (size_t)ny * sizeof *y);
+        if (c < ny) y[c] += dd;
+        AB_TRY(lti_eval(ctx, r, &bp, psis[j], y, c < ny ? -1 : in, dd, v, v + ny, alg ? v + ny + no : NULL));
+      }
+      for (int k = 0; k < nr; k++) J[k + (size_t)c * nr] = (fp[k] - fm[k]) / (2.0 * h);
+    }
+    /* the algebraic inflow condensed: dy_a = -R_a^-1 (R_d dy_d + R_u du), its columns folded into the others */
+    if (alg) {
+      const int a0 = nq; /* the inflow states' columns */
+      double Ra[64];
+      AB_CHECK(alg * alg <= 64, AB_E_USAGE, "linear model: %d algebraic inflow states (at most 8)", alg);
+      for (int p = 0; p < alg; p++)
+        for (int q = 0; q < alg; q++) Ra[p + q * alg] = J[(ny + no + p) + (size_t)(a0 + q) * nr];
+      /* Xa (alg x nc) = -R_a^-1 R (rows of the residual) */
+      double *Xa = W;
+      for (int c = 0; c < nc; c++)
+        for (int p = 0; p < alg; p++) Xa[p + (size_t)c * alg] = -J[(ny + no + p) + (size_t)c * nr];
+      AB_CHECK(LAPACKE_dgesv(LAPACK_COL_MAJOR, alg, nc, Ra, alg, ipiv, Xa, alg) == 0, AB_E_NUMERIC,
+               "linear model: the uniform inflow's momentum balance has no derivative at psi = %g deg",
+               psis[j] / AB_DEG);
+      for (int c = 0; c < nc; c++) {
+        if (c >= a0 && c < a0 + alg) continue;
+        for (int k = 0; k < ny + no; k++) {
+          double s = 0.0;
+          for (int p = 0; p < alg; p++) s += J[k + (size_t)(a0 + p) * nr] * Xa[p + (size_t)c * alg];
+          J[k + (size_t)c * nr] += s;
+        }
+      }
+    }
+    /* multiblade coordinates: A_m = T^-1 (A T - Td), B_m = T^-1 B, C_m = C T (the algebraic rows and columns out) */
+    ab_coupling_mbc_matrices(r, psis[j], T, Td);
+    double *AT = W; /* ny x (ny + nu): [A T - Td, B] over the kept states */
+    int kr = 0;
+    for (int k = 0; k < ny; k++) {
+      if (alg && k >= nq && k < nq + alg) continue;
+      int kc = 0;
+      for (int c = 0; c < ny; c++) {
+        if (alg && c >= nq && c < nq + alg) continue;
+        double s = -Td[k + (size_t)c * ny];
+        for (int l = 0; l < ny; l++)
+          if (!(alg && l >= nq && l < nq + alg)) s += J[k + (size_t)l * nr] * T[l + (size_t)c * ny];
+        AT[kr + (size_t)kc * nx] = s;
+        kc++;
+      }
+      for (int i = 0; i < nu; i++) AT[kr + (size_t)(nx + i) * nx] = J[k + (size_t)(ny + i) * nr];
+      kr++;
+    }
+    /* Tk: T over the kept states, factorised; solve for [A_m, B_m] */
+    double *Tk = X;
+    kr = 0;
+    for (int k = 0; k < ny; k++) {
+      if (alg && k >= nq && k < nq + alg) continue;
+      int kc = 0;
+      for (int c = 0; c < ny; c++) {
+        if (alg && c >= nq && c < nq + alg) continue;
+        Tk[kr + (size_t)kc * nx] = T[k + (size_t)c * ny];
+        kc++;
+      }
+      kr++;
+    }
+    AB_CHECK(LAPACKE_dgesv(LAPACK_COL_MAJOR, nx, nx + nu, Tk, nx, ipiv, AT, nx) == 0, AB_E_NUMERIC,
+             "linear model: singular multiblade transform at psi = %g deg", psis[j] / AB_DEG);
+    for (int c = 0; c < nx; c++)
+      for (int k = 0; k < nx; k++) m->A[k + (size_t)c * nx] += AT[k + (size_t)c * nx] / ns;
+    for (int i = 0; i < nu; i++)
+      for (int k = 0; k < nx; k++) m->B[k + (size_t)i * nx] += AT[k + (size_t)(nx + i) * nx] / ns;
+    /* outputs: C_m = C T, D */
+    for (int k = 0; k < no; k++) {
+      int kc = 0;
+      for (int c = 0; c < ny; c++) {
+        if (alg && c >= nq && c < nq + alg) continue;
+        double s = 0.0;
+        for (int l = 0; l < ny; l++)
+          if (!(alg && l >= nq && l < nq + alg)) s += J[(ny + k) + (size_t)l * nr] * T[l + (size_t)c * ny];
+        m->C[k + (size_t)kc * no] += s / ns;
+        kc++;
+      }
+      for (int i = 0; i < nu; i++) m->D[k + (size_t)i * no] += J[(ny + k) + (size_t)(ny + i) * nr] / ns;
+    }
+  }
+  /* names: per multiblade group and kept mode its displacement and rate, the inflow states, the body dofs */
+  {
+    int k = 0;
+    for (int g = 0; g < r->nb; g++) {
+      char grp[16];
+      const int nc1 = (r->nb - 1) / 2;
+      if (g == 0)
+        snprintf(grp, sizeof grp, r->nb == 1 ? "blade" : "collective");
+      else if (g <= 2 * nc1)
+        snprintf(grp, sizeof grp, "%s%d", g % 2 ? "cos" : "sin", (g + 1) / 2);
+      else
+        snprintf(grp, sizeof grp, "differential");
+      for (int d = 0; d < 2; d++)
+        for (int i = 0; i < r->n; i++) {
+          char lab[8];
+          ab_coupling_blade_label(r, i, lab, sizeof lab);
+          snprintf(m->state_names[k++], sizeof m->state_names[0], "%s %s%s", lab, grp, d ? " rate" : "");
+        }
+    }
+    if (!alg)
+      for (int i = 0; i < ni; i++) snprintf(m->state_names[k++], sizeof m->state_names[0], "inflow %d", i + 1);
+    for (int d = 0; d < 2; d++)
+      for (int z = 0; z < r->nz; z++)
+        snprintf(m->state_names[k++], sizeof m->state_names[0], "body %s%s", ab_input_body_dof_name(r->zdof[z]),
+                 d ? " rate" : "");
+  }
+  /* the outputs at the operating point: the orbit's averages */
+  for (int j = 0; j < ns; j++) {
+    AB_TRY(lti_eval(ctx, r, &bp, psis[j], orbit + (size_t)j * ny, -1, 0.0, fp, fp + ny, alg ? fp + ny + no : NULL));
+    for (int k = 0; k < no; k++) m->y0[k] += fp[ny + k] / ns;
+  }
+  m->omega = r->Omega;
+  m->mu = r->mu;
+  m->controls = bp.c;
+  *out = m;
+  m = NULL;
+cleanup:
+  if (r && orbit) {
+    restore(ctx, r, &bp, orbit);
+    r->psi = psis[0];
+  }
+  ab_coupling_lti_destroy(&m);
+  ab_free(orbit);
+  ab_free(psis);
+  ab_free(J);
+  ab_free(T);
+  ab_free(Td);
+  ab_free(W);
+  ab_free(X);
+  ab_free(fp);
+  ab_free(fm);
+  ab_free(ipiv);
   return st;
 }

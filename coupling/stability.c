@@ -81,7 +81,7 @@ static int mode_type(const ab_coupling_rotor *r, int i) {
   return w >= v && w >= p ? 0 : (v >= p ? 1 : 2);
 }
 
-static void blade_label(const ab_coupling_rotor *r, int i, char *out, size_t len) {
+void ab_coupling_blade_label(const ab_coupling_rotor *r, int i, char *out, size_t len) {
   static const char L[3] = {'F', 'L', 'T'};
   const int t = mode_type(r, i);
   int order = 1;
@@ -221,7 +221,7 @@ static void classify(const ab_coupling_rotor *r, double complex s0, double perio
     snprintf(md->label, sizeof md->label, "inflow");
     return;
   }
-  blade_label(r, bi, md->blade_label, sizeof md->blade_label);
+  ab_coupling_blade_label(r, bi, md->blade_label, sizeof md->blade_label);
   static const char *const type[3] = {"flap", "lag", "torsion"};
   const char *t = type[mode_type(r, bi)];
   char tn[32];

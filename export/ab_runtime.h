@@ -72,8 +72,16 @@ typedef struct ab_coupling_export_opts {
   int structure_only;               /* 1: no aero block needed; stations are equal annuli (aero.stations, else 20),
                                        chord, ac_offset, airfoil_w 0, no airfoils, meta inflow "none" (the runtime
                                        refuses such a file: it cannot fly). Default 0 */
+  const ab_coupling_lti *linear;    /* `export --linear`: the aeroelastic linear model (ab_coupling_lti_build) written
+                                       with the blade as lti_A, lti_B, lti_C, lti_D, lti_y0, lti_state_names,
+                                       lti_input_names, lti_output_names, lti_info; NULL (default): none */
 } ab_coupling_export_opts;
 void ab_coupling_export_opts_default(ab_coupling_export_opts *opts);
+
+/* The aeroelastic linear model alone (`aeroblade linearize -o FILE`): A, B, C, D, y0 (the outputs at the operating
+ * point), state_names, input_names, output_names and info (rotor speed, mu, controls, averaged, units), MAT v5 for a
+ * path ending in .mat, JSON otherwise (matrices as arrays of rows); written atomically. model_path is recorded. */
+ab_status ab_coupling_lti_write(ab_ctx *ctx, const ab_coupling_lti *lti, const char *model_path, const char *path);
 
 /* What was written. */
 typedef struct ab_coupling_export_info {

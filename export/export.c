@@ -462,3 +462,15 @@ cleanup:
   if (st != AB_OK) ab_exp_clear(e);
   return st;
 }
+
+ab_status ab_coupling_lti_write(ab_ctx *ctx, const ab_coupling_lti *lti, const char *model_path, const char *path) {
+  ab_status st = AB_OK;
+  AB_CHECK(lti && path, AB_E_USAGE, "ab_coupling_lti_write: NULL argument");
+  const size_t n = strlen(path);
+  if (n > 4 && strcmp(path + n - 4, ".mat") == 0)
+    AB_TRY(ab_exp_lti_write_mat(ctx, lti, model_path, path));
+  else
+    AB_TRY(ab_exp_lti_write_json(ctx, lti, model_path, path));
+cleanup:
+  return st;
+}

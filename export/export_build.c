@@ -41,6 +41,7 @@ void ab_coupling_export_opts_default(ab_coupling_export_opts *o) {
   o->beam = NULL;
   o->created = NULL;
   o->structure_only = 0;
+  o->linear = NULL;
 }
 
 static ab_status set_str(ab_ctx *ctx, ab_exp *e, int k, const char *s) {
@@ -346,6 +347,7 @@ ab_status ab_coupling_export_write(ab_ctx *ctx, const ab_input_model *model, con
   else
     ab_coupling_export_opts_default(&o);
   AB_TRY(ab_exp_build(ctx, model, &o, &e));
+  e.lti = o.linear;
   if (o.format == AB_COUPLING_EXPORT_JSON)
     AB_TRY(ab_exp_write_json(ctx, &e, path));
   else

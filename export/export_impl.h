@@ -132,6 +132,7 @@ typedef struct ab_exp {
   char **outputs;                      /* p names */
   ab_exp_airfoil *af;                  /* naf */
   size_t file_bytes;                   /* size of the file read (readers: bound on the sizes in meta) */
+  const ab_coupling_lti *lti;          /* writers: the linear model to add (lti_* items), or NULL; not read back */
 } ab_exp;
 
 /* Names (file keys) and shapes. */
@@ -150,6 +151,18 @@ void ab_exp_clear(ab_exp *e);
 ab_status ab_exp_sizes_from_meta(ab_ctx *ctx, ab_exp *e, const char *path, int min_bytes);
 /* Content checks after reading (finite numbers, increasing stations, table grids): `path` for messages. */
 ab_status ab_exp_validate(ab_ctx *ctx, const ab_exp *e, const char *path);
+
+/* The linear model's items under names prefixed by `prefix` ("lti_" in an export, "" in a linearize file): add them
+ * to the JSON object (0: out of memory) / write them to the open MAT file (0: failure). */
+#define AB_LTI_FORM_TEXT                                                                                        \
+  "x' = A x + B u, y = C x + D u: deviations from the operating point (y0); states in multiblade coordinates; " \
+  "time-averaged over the periodic orbit when averaged is true, exact (hover of an axisymmetric rotor) otherwise"
+#define AB_LTI_UNITS "SI: inputs u v w m/s, p q r rad/s, controls rad; outputs N, N m, rad; states modal, 1/s"
+struct cJSON;
+int ab_exp_lti_json(struct cJSON *obj, const ab_coupling_lti *L, const char *prefix, const char *model_path);
+int ab_exp_lti_mat(ab_ctx *ctx, void *mat, const ab_coupling_lti *L, const char *prefix, const char *model_path);
+ab_status ab_exp_lti_write_json(ab_ctx *ctx, const ab_coupling_lti *L, const char *model_path, const char *path);
+ab_status ab_exp_lti_write_mat(ab_ctx *ctx, const ab_coupling_lti *L, const char *model_path, const char *path);
 
 /* SHA-256 over the whole content (every number as its 8 IEEE bytes, every string with its length, in file
  * order; meta.content_sha256 itself excluded): the writers store it, the readers check it, so a flipped byte

@@ -71,10 +71,26 @@ static int add(cJSON *obj, const char *name, cJSON *item) {
   return 1;
 }
 
-ab_status ab_exp_write_json(ab_ctx *ctx, const ab_exp *e, const char *path) {
+/* The document printed to path, atomically. */
+static ab_status write_doc(ab_ctx *ctx, const cJSON *root, const char *path) {
   ab_status st = AB_OK;
   ab_atomic_file *af = NULL;
-  char *text = NULL;
+  char *text = cJSON_Print(root);
+  AB_CHECK(text, AB_E_NOMEM, "%s: out of memory printing the JSON document", path);
+  AB_TRY(ab_atomic_file_open(ctx, path, &af));
+  {
+    FILE *f = (FILE *)ab_atomic_file_stream(af);
+    AB_CHECK(fputs(text, f) >= 0 && fputc('\n', f) != EOF, AB_E_IO, "%s: write error", path);
+  }
+  AB_TRY(ab_atomic_file_commit(ctx, &af));
+cleanup:
+  ab_atomic_file_abort(&af);
+  if (text) cJSON_free(text);
+  return st;
+}
+
+ab_status ab_exp_write_json(ab_ctx *ctx, const ab_exp *e, const char *path) {
+  ab_status st = AB_OK;
   cJSON *root = cJSON_CreateObject(), *meta = cJSON_CreateObject(), *afs = cJSON_CreateObject();
   char hex[65];
   int ok = root && meta && afs;
@@ -96,6 +112,7 @@ ab_status ab_exp_write_json(ab_ctx *ctx, const ab_exp *e, const char *path) {
     }
   }
   ok = ok && add(root, "ss_outputs", json_strs(e->outputs, e->p));
+  if (ok && e->lti) ok = ab_exp_lti_json(root, e->lti, "lti_", e->str[EXS_MODEL]);
   for (int i = 0; ok && i < e->naf; i++) {
     cJSON *a = cJSON_CreateObject();
     ok = a != NULL;
@@ -115,17 +132,8 @@ ab_status ab_exp_write_json(ab_ctx *ctx, const ab_exp *e, const char *path) {
     afs = NULL;
   }
   AB_CHECK(ok, AB_E_NOMEM, "export: out of memory building the JSON document");
-  text = cJSON_Print(root);
-  AB_CHECK(text, AB_E_NOMEM, "export: out of memory printing the JSON document");
-  AB_TRY(ab_atomic_file_open(ctx, path, &af));
-  {
-    FILE *f = (FILE *)ab_atomic_file_stream(af);
-    AB_CHECK(fputs(text, f) >= 0 && fputc('\n', f) != EOF, AB_E_IO, "%s: write error", path);
-  }
-  AB_TRY(ab_atomic_file_commit(ctx, &af));
+  AB_TRY(write_doc(ctx, root, path));
 cleanup:
-  ab_atomic_file_abort(&af);
-  if (text) cJSON_free(text);
   cJSON_Delete(meta);
   cJSON_Delete(afs);
   cJSON_Delete(root);
@@ -319,6 +327,72 @@ ab_status ab_exp_read_json(ab_ctx *ctx, const char *path, const char *text, size
   }
   AB_TRY(ab_exp_check_digest(ctx, e, path));
   AB_TRY(ab_exp_validate(ctx, e, path));
+cleanup:
+  cJSON_Delete(root);
+  return st;
+}
+
+/* ---- the aeroelastic linear model ----------------------------------------------------------------------------- */
+/* column-major m x n into a JSON array of rows */
+static cJSON *json_cm(const double *v, int m, int n) {
+  cJSON *a = cJSON_CreateArray();
+  for (int i = 0; a && i < m; i++) {
+    cJSON *r = cJSON_CreateArray();
+    for (int j = 0; r && j < n; j++) {
+      cJSON *x = json_num(v[(size_t)i + (size_t)j * (size_t)m]);
+      if (!x || !cJSON_AddItemToArray(r, x)) {
+        cJSON_Delete(x);
+        cJSON_Delete(r);
+        r = NULL;
+      }
+    }
+    if (!r || !cJSON_AddItemToArray(a, r)) {
+      cJSON_Delete(r);
+      cJSON_Delete(a);
+      return NULL;
+    }
+  }
+  return a;
+}
+
+int ab_exp_lti_json(cJSON *obj, const ab_coupling_lti *L, const char *prefix, const char *model_path) {
+  char key[64];
+  const char *in[AB_COUPLING_LTI_NIN], *out[AB_COUPLING_LTI_NOUT];
+  const char *states[512];
+  if (L->nx > 512) return 0;
+  for (int i = 0; i < L->nu; i++) in[i] = ab_coupling_lti_input_name(i);
+  for (int i = 0; i < L->no; i++) out[i] = ab_coupling_lti_output_name(i);
+  for (int i = 0; i < L->nx; i++) states[i] = L->state_names[i];
+#define AB_KEY(name) (snprintf(key, sizeof key, "%s%s", prefix, name), key)
+  int ok = add(obj, AB_KEY("A"), json_cm(L->A, L->nx, L->nx)) && add(obj, AB_KEY("B"), json_cm(L->B, L->nx, L->nu)) &&
+           add(obj, AB_KEY("C"), json_cm(L->C, L->no, L->nx)) && add(obj, AB_KEY("D"), json_cm(L->D, L->no, L->nu)) &&
+           add(obj, AB_KEY("y0"), json_vec(L->y0, L->no)) &&
+           add(obj, AB_KEY("state_names"), json_strs((char *const *)states, L->nx)) &&
+           add(obj, AB_KEY("input_names"), json_strs((char *const *)in, L->nu)) &&
+           add(obj, AB_KEY("output_names"), json_strs((char *const *)out, L->no));
+  cJSON *info = ok ? cJSON_CreateObject() : NULL;
+  ok = ok && info && add(info, "model", cJSON_CreateString(model_path ? model_path : "")) &&
+       add(info, "rotor_speed", json_num(L->omega)) && add(info, "mu", json_num(L->mu)) &&
+       add(info, "collective_deg", json_num(L->controls.collective / AB_DEG)) &&
+       add(info, "cyclic_c_deg", json_num(L->controls.cyclic_c / AB_DEG)) &&
+       add(info, "cyclic_s_deg", json_num(L->controls.cyclic_s / AB_DEG)) &&
+       add(info, "averaged", cJSON_CreateBool(L->averaged)) && add(info, "samples", json_num(L->samples)) &&
+       add(info, "form", cJSON_CreateString(AB_LTI_FORM_TEXT)) && add(info, "units", cJSON_CreateString(AB_LTI_UNITS));
+  if (ok) {
+    ok = add(obj, AB_KEY("info"), info);
+    info = NULL;
+  }
+#undef AB_KEY
+  cJSON_Delete(info);
+  return ok;
+}
+
+ab_status ab_exp_lti_write_json(ab_ctx *ctx, const ab_coupling_lti *L, const char *model_path, const char *path) {
+  ab_status st = AB_OK;
+  cJSON *root = cJSON_CreateObject();
+  AB_CHECK(root && ab_exp_lti_json(root, L, "", model_path), AB_E_NOMEM,
+           "linearize: out of memory building the JSON document");
+  AB_TRY(write_doc(ctx, root, path));
 cleanup:
   cJSON_Delete(root);
   return st;

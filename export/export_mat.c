@@ -191,6 +191,7 @@ ab_status ab_exp_write_mat(ab_ctx *ctx, const ab_exp *e, const char *path) {
            put(mat, mat_cellstr("airfoil_out", e->st_airfoil_out, e->ns));
   }
   ok = ok && put(mat, mat_cellstr("ss_outputs", e->outputs, e->p));
+  if (ok && e->lti) ok = ab_exp_lti_mat(ctx, mat, e->lti, "lti_", e->str[EXS_MODEL]);
   if (ok) {
     size_t dims[2] = {1, (size_t)e->naf};
     const char *af_fields[10] = {"name"};
@@ -507,5 +508,78 @@ cleanup:
   if (v) Mat_VarFree(v); /* guarded: before matio_load the Mat_* pointers are NULL */
   if (meta) Mat_VarFree(meta);
   if (mat) Mat_Close(mat);
+  return st;
+}
+
+/* ---- the aeroelastic linear model ----------------------------------------------------------------------------- */
+/* column-major m x n as a MAT double */
+static matvar_t *mat_cm(const char *name, const double *v, int m, int n) {
+  size_t dims[2] = {(size_t)m, (size_t)n};
+  return Mat_VarCreate(name, MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims, (void *)v, 0);
+}
+
+int ab_exp_lti_mat(ab_ctx *ctx, void *matp, const ab_coupling_lti *L, const char *prefix, const char *model_path) {
+  mat_t *mat = (mat_t *)matp;
+  char key[64];
+  char *in[AB_COUPLING_LTI_NIN], *out[AB_COUPLING_LTI_NOUT],
+      **states = ab_calloc(ctx, (size_t)L->nx + 1, sizeof *states);
+  if (!states) return 0;
+  for (int i = 0; i < L->nu; i++) in[i] = (char *)ab_coupling_lti_input_name(i);
+  for (int i = 0; i < L->no; i++) out[i] = (char *)ab_coupling_lti_output_name(i);
+  for (int i = 0; i < L->nx; i++) states[i] = L->state_names[i];
+#define AB_KEY(name) (snprintf(key, sizeof key, "%s%s", prefix, name), key)
+  int ok = put(mat, mat_cm(AB_KEY("A"), L->A, L->nx, L->nx)) && put(mat, mat_cm(AB_KEY("B"), L->B, L->nx, L->nu)) &&
+           put(mat, mat_cm(AB_KEY("C"), L->C, L->no, L->nx)) && put(mat, mat_cm(AB_KEY("D"), L->D, L->no, L->nu)) &&
+           put(mat, mat_cm(AB_KEY("y0"), L->y0, L->no, 1)) &&
+           put(mat, mat_cellstr(AB_KEY("state_names"), states, L->nx)) &&
+           put(mat, mat_cellstr(AB_KEY("input_names"), in, L->nu)) &&
+           put(mat, mat_cellstr(AB_KEY("output_names"), out, L->no));
+  ab_free(states);
+  if (ok) {
+    static const char *fields[10] = {"model",        "rotor_speed", "mu",      "collective_deg", "cyclic_c_deg",
+                                     "cyclic_s_deg", "averaged",    "samples", "form",           "units"};
+    size_t dims[2] = {1, 1};
+    matvar_t *info = Mat_VarCreateStruct(AB_KEY("info"), 2, dims, fields, 10);
+    ok = info && setf(info, "model", 0, mat_string(NULL, model_path)) &&
+         setf(info, "rotor_speed", 0, mat_scalar(NULL, L->omega)) && setf(info, "mu", 0, mat_scalar(NULL, L->mu)) &&
+         setf(info, "collective_deg", 0, mat_scalar(NULL, L->controls.collective / AB_DEG)) &&
+         setf(info, "cyclic_c_deg", 0, mat_scalar(NULL, L->controls.cyclic_c / AB_DEG)) &&
+         setf(info, "cyclic_s_deg", 0, mat_scalar(NULL, L->controls.cyclic_s / AB_DEG)) &&
+         setf(info, "averaged", 0, mat_scalar(NULL, L->averaged)) &&
+         setf(info, "samples", 0, mat_scalar(NULL, L->samples)) &&
+         setf(info, "form", 0, mat_string(NULL, AB_LTI_FORM_TEXT)) &&
+         setf(info, "units", 0, mat_string(NULL, AB_LTI_UNITS));
+    if (ok)
+      ok = put(mat, info);
+    else if (info)
+      Mat_VarFree(info);
+  }
+#undef AB_KEY
+  return ok;
+}
+
+ab_status ab_exp_lti_write_mat(ab_ctx *ctx, const ab_coupling_lti *L, const char *model_path, const char *path) {
+  ab_status st = AB_OK;
+  char tmp[4096];
+  mat_t *mat = NULL;
+  int have_tmp = 0;
+  AB_TRY(matio_load(ctx, path));
+  AB_TRY(ab_atomic_tmpname(ctx, path, tmp, sizeof tmp));
+  mat = Mat_CreateVer(
+      tmp, "MATLAB 5.0 MAT-file, written by aeroblade (aeroelastic linear model, docs/cli.md linearize)", MAT_FT_MAT5);
+  AB_CHECK(mat, AB_E_IO, "%s: cannot create the MAT file (temporary %s)", path, tmp);
+  have_tmp = 1;
+  AB_CHECK(ab_exp_lti_mat(ctx, mat, L, "", model_path), AB_E_IO,
+           "%s: writing the MAT file failed (disk full or out of memory?)", path);
+  {
+    const int rc = Mat_Close(mat);
+    mat = NULL;
+    AB_CHECK(rc == 0, AB_E_IO, "%s: closing the MAT file failed", path);
+  }
+  AB_TRY(ab_atomic_rename(ctx, tmp, path));
+  have_tmp = 0;
+cleanup:
+  if (mat) Mat_Close(mat);
+  if (have_tmp) remove(tmp);
   return st;
 }

@@ -1,5 +1,6 @@
 #!/usr/bin/python3
-"""Read an aeroblade export with SciPy and use it: the reduced blade and the first-order model.
+"""Read an aeroblade export with SciPy and use it: the reduced blade, the first-order model and, in an export
+written with --linear, the aeroelastic linear model (lti_A .. lti_D with its names).
 
     python3 read_export.py EXPORT.mat [--omega RAD_S]
 
@@ -52,3 +53,15 @@ print("undamped frequencies at %.4g rad/s (Hz): %s" % (W, np.array2string(np.sqr
 G0 = -C @ np.linalg.solve(A, B) + D
 print("outputs:", list(m["ss_outputs"]))
 print("static tip flap per unit modal force (m/N):", np.array2string(G0[0], precision=3))
+
+# the aeroelastic linear model of `export --linear` (lti_* items): named matrices, its steady-state gain
+if "lti_A" in m:
+    LA, LB, LC, LD = m["lti_A"], m["lti_B"], m["lti_C"], m["lti_D"]
+    info = m["lti_info"]
+    ins, outs = list(m["lti_input_names"]), list(m["lti_output_names"])
+    print("aeroelastic linear model: %d states, inputs %s, outputs %s; rotor speed %.4g rad/s, mu %g (%s)"
+          % (LA.shape[0], ins, outs, float(info["rotor_speed"]), float(info["mu"]),
+             "time-averaged" if int(info["averaged"]) else "exact"))
+    G = LD - LC @ np.linalg.solve(LA, LB)
+    print("steady thrust per collective dZ/dtheta_0 = %.6g N/rad, heave damping dZ/dw = %.6g N s/m"
+          % (G[outs.index("Z"), ins.index("theta_0")], G[outs.index("Z"), ins.index("w")]))

@@ -14,6 +14,8 @@ ab_test(test_stability SOURCES test_stability.c LIBS ab_coupling ab_modal ab_bea
 ab_test(test_autorotation SOURCES test_autorotation.c LIBS ab_coupling ab_modal ab_beam ab_fem ab_aero ab_input ab_core)
 # the rotor speed as a degree of freedom: spin-up, free autorotation, governor
 ab_test(test_speed_dof SOURCES test_speed_dof.c LIBS ab_coupling ab_modal ab_beam ab_fem ab_aero ab_input ab_core)
+# the aeroelastic LTI model: steady gain vs the derivatives, collective step vs the loop
+ab_test(test_lti SOURCES test_lti.c LIBS ab_coupling ab_modal ab_beam ab_fem ab_aero ab_input ab_core)
 ab_test(test_derivatives SOURCES test_derivatives.c LIBS ab_coupling ab_modal ab_beam ab_fem ab_aero ab_input ab_core)
 ab_test(test_ground_resonance SOURCES test_ground_resonance.c LIBS ab_coupling ab_modal ab_beam ab_fem ab_aero ab_input ab_core)
 # the Floquet analysis of a rigid flapping blade against SciPy's solution of the classical flap equation

@@ -126,5 +126,25 @@ for v in ("v6", "v7"):
 sysl = out.get("sys", ["none"])
 check(sysl[0] == "ss" and float(sysl[1]) <= 1e-12,
       "ss(A, B, C, D) built by load_aeroblade (Octave control package), poles = eig(A): %s" % " ".join(sysl))
+# the aeroelastic linear model (export --linear): load_aeroblade returns a named ss; its steady-state gain equals the
+# one NumPy computes from the same file, and its names are the file's
+cli("export", GHM, "--linear", "--format", "mat", "-o", "ghm_lin.mat")
+ml = sio.loadmat("ghm_lin.mat", squeeze_me=True)
+G = ml["lti_D"] - ml["lti_C"] @ np.linalg.solve(ml["lti_A"], ml["lti_B"])
+code = ("addpath('%s'); ab = load_aeroblade('ghm_lin.mat'); L = ab.lti; "
+        "if isstruct(L), G = L.D - L.C * (L.A \\ L.B); k = 'struct'; sn = L.state_names{1}; "
+        "else G = dcgain(L); k = class(L); sn = L.stname{1}; end; "
+        "printf('lti %%s %%d %%.17g %%.17g\\n', k, size(G, 2), G(3, 7), G(7, 3)); printf('lti_state1 %%s\\n', "
+        "strrep(sn, ' ', '_'));") % os.path.join(args.examples, "flightmodel")
+r = subprocess.run([octave, "--no-gui", "--norc", "--eval", code], capture_output=True, text=True, timeout=300)
+lo = {w[0]: w[1:] for w in (line.split() for line in r.stdout.splitlines()) if w}
+ok = "lti" in lo and len(lo["lti"]) == 4
+check(ok and lo["lti"][0] == "ss", "Octave: load_aeroblade's ab.lti is a named ss (%s)" % (lo.get("lti", r.stderr[-200:])))
+if ok:
+    gz, gq = float(lo["lti"][2]), float(lo["lti"][3])
+    check(abs(gz / G[2, 6] - 1) <= 1e-9 and abs(gq / G[6, 2] - 1) <= 1e-9,
+          "Octave dcgain = NumPy D - C A^-1 B: Z/theta_0 %.6g (%.6g), Q/w %.6g (%.6g)" % (gz, G[2, 6], gq, G[6, 2]))
+check(lo.get("lti_state1", [""])[0] == str(ml["lti_state_names"][0]).replace(" ", "_"),
+      "state names through Octave: %s" % lo.get("lti_state1"))
 print("%d passed, %d failed" % (passed, failed))
 sys.exit(1 if failed else 0)
