@@ -18,8 +18,11 @@ ab_test(test_speed_dof SOURCES test_speed_dof.c LIBS ab_coupling ab_modal ab_bea
 ab_test(test_lti SOURCES test_lti.c LIBS ab_coupling ab_modal ab_beam ab_fem ab_aero ab_input ab_core)
 ab_test(test_derivatives SOURCES test_derivatives.c LIBS ab_coupling ab_modal ab_beam ab_fem ab_aero ab_input ab_core)
 ab_test(test_ground_resonance SOURCES test_ground_resonance.c LIBS ab_coupling ab_modal ab_beam ab_fem ab_aero ab_input ab_core)
-# the Floquet analysis of a rigid flapping blade against SciPy's solution of the classical flap equation
 find_program(AB_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+# the flight-model commands end to end: linearize -o, export --linear, simulate with a free rotor speed
+add_test(NAME test_flightmodel_cli COMMAND ${AB_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_flightmodel_cli.py
+         --cli $<TARGET_FILE:aeroblade> --examples ${PROJECT_SOURCE_DIR}/examples --work ${CMAKE_CURRENT_BINARY_DIR}/flightmodel_cli)
+# the Floquet analysis of a rigid flapping blade against SciPy's solution of the classical flap equation
 add_test(NAME test_stability_scipy COMMAND ${AB_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_stability.py
          --cli $<TARGET_FILE:aeroblade> --work ${CMAKE_CURRENT_BINARY_DIR}/stability_scipy)
 set_tests_properties(test_stability_scipy PROPERTIES SKIP_RETURN_CODE 77)
