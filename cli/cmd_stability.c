@@ -14,6 +14,9 @@
 #include "coupling/ab_coupling.h"
 
 #define MAX_TRACKS 64
+/* The periodic solves' Newton Jacobian: the linearised rotor's exponentials over 16 segments per revolution (4 per
+ * 1/Nb-revolution map of 4 blades) */
+#define AB_CLI_STAB_LIN_SEGMENTS 16
 
 ab_status ab_cli_stability_point(ab_ctx *ctx, const ab_input_model *model, const ab_coupling_blade *bl, double omega,
                                  double mu, int trim, double ct, double coll, const ab_coupling_stab_opts *so,
@@ -40,10 +43,15 @@ ab_status ab_cli_stability_point(ab_ctx *ctx, const ab_input_model *model, const
     ab_coupling_trim_result tr;
     ab_coupling_trim_opts_default(&to);
     to.ct = ct;
+    to.periodic.approx_jacobian = AB_CLI_STAB_LIN_SEGMENTS;
     AB_TRY(ab_coupling_trim(ctx, rot, &to, &tr));
   } else {
+    ab_coupling_periodic_opts po;
     ab_coupling_rev rev;
-    AB_TRY(ab_coupling_rotor_periodic(ctx, rot, NULL, &rev));
+    ab_coupling_periodic_opts_default(&po);
+    po.reuse_jacobian = 1;
+    po.approx_jacobian = AB_CLI_STAB_LIN_SEGMENTS;
+    AB_TRY(ab_coupling_rotor_periodic(ctx, rot, &po, &rev));
   }
   ab_coupling_rotor_get_controls(rot, &c);
   *coll_out = c.collective;

@@ -227,8 +227,14 @@ typedef struct ab_coupling_periodic_opts {
   int symmetric;   /* 1 (default): the 1/Nb-revolution map when the steps per revolution divide by Nb */
   int equilibrium; /* AUTO: 1 (default) solves the hover of an axisymmetric rotor without Nb/rev inflow harmonics as an
                       equilibrium (Newton on the right-hand side, then one shot to measure it); 0: always shoot */
-  int reuse_jacobian; /* 1: keep the rotor's last monodromy when it is of the same map and Omega, and recompute it
-                         only when an iteration does not reduce the residual tenfold (trim; default 0) */
+  int reuse_jacobian;  /* 1: keep the rotor's last monodromy when it is of the same map and Omega, and recompute it
+                          only when an iteration does not reduce the residual tenfold (trim; default 0) */
+  int approx_jacobian; /* with reuse_jacobian: N > 0 builds a monodromy as the product of the exponentials e^{A h} of
+                          the right-hand side's Jacobian A (forward differences) at the middles of N segments per
+                          revolution of the trajectory (N (n_state + 1) right-hand sides instead of a map per state);
+                          an iteration that gains less than a factor 2 with it recomputes the monodromy by forward
+                          differences. Not with an algebraic (unfrozen uniform) inflow. 0 (default): forward
+                          differences always */
 } ab_coupling_periodic_opts;
 void ab_coupling_periodic_opts_default(ab_coupling_periodic_opts *o);
 

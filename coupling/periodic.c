@@ -1,6 +1,7 @@
 /* One-revolution averages, periodic steady state, trim (Newton with a finite-difference Jacobian and
  * Broyden updates on the periodic steady state).
  * SPDX-License-Identifier: GPL-2.0-or-later */
+#include <cblas.h>
 #include <lapacke.h>
 #include <math.h>
 #include <string.h>
@@ -18,6 +19,7 @@ void ab_coupling_periodic_opts_default(ab_coupling_periodic_opts *o) {
   o->fd_step = 1e-6;
   o->symmetric = 1;
   o->reuse_jacobian = 0;
+  o->approx_jacobian = 0;
   o->equilibrium = 1;
 }
 
@@ -286,6 +288,84 @@ cleanup:
   return st;
 }
 
+/* The monodromy of shoot approximated along the trajectory from y0: the map's nsteps steps cut into nseg segments,
+ * each propagated by e^{A_k h_k} with A_k = d(rhs)/dy (forward differences, steps fd of each state's scale) at the
+ * state and azimuth of the step nearest the segment's middle, h_k its duration; J = S e^{A_{K-1} h_{K-1}} ... e^{A_0
+ * h_0} (S the blade relabelling when frac > 1). A Newton (chord) Jacobian, not the Floquet matrix: nseg (ny + 1)
+ * right-hand sides and nseg matrix exponentials instead of ny maps. The rotor's azimuth and time are restored, its
+ * state is left at the end of the map. Returns AB_E_NUMERIC when an exponential fails, AB_E_DIVERGED from the
+ * trajectory. */
+static ab_status lin_jacobian(ab_ctx *ctx, ab_coupling_rotor *r, const double *y0, int frac, int nseg, double fd,
+                              double *J) {
+  ab_status st = AB_OK;
+  const int ny = r->ny, nsteps = r->spr / frac, m = 2 * r->n;
+  const size_t nn = (size_t)ny * (size_t)ny;
+  const double psi0 = r->psi, t0 = r->time;
+  double *A = NULL, *E = NULL, *P = NULL, *work = NULL, *ym = NULL, *g0 = NULL, *d = NULL;
+  int *ipiv = NULL;
+  if (nseg > nsteps) nseg = nsteps;
+  if (nseg < 1) nseg = 1;
+  AB_ALLOC(A, nn);
+  AB_ALLOC(E, nn);
+  AB_ALLOC(P, nn);
+  AB_ALLOC(work, ab_coupling_expm_work_size(ny));
+  AB_ALLOC(ym, ny);
+  AB_ALLOC(g0, ny);
+  AB_ALLOC(d, ny);
+  AB_ALLOC(ipiv, ny);
+  /* J accumulates the product, P takes E J */
+  for (size_t k = 0; k < nn; k++) J[k] = 0.0;
+  for (int i = 0; i < ny; i++) J[i + (size_t)i * ny] = 1.0;
+  ab_coupling_rotor_state_set(r, y0);
+  int at = 0; /* steps taken */
+  for (int k = 0; k < nseg; k++) {
+    const int s0 = (int)((long)k * nsteps / nseg), s1 = (int)((long)(k + 1) * nsteps / nseg), sm = (s0 + s1) / 2;
+    for (; at < sm; at++) AB_TRY(ab_coupling_rotor_step(ctx, r));
+    /* A at the middle state (the right-hand sides leave the rotor's workspace, not its state) */
+    const double psim = r->psi;
+    memcpy(ym, r->y, (size_t)ny * sizeof *ym);
+    AB_TRY(ab_coupling_rhs(ctx, r, psim, ym, g0));
+    fd_steps(r, ym, fd, d);
+    for (int j = 0; j < ny; j++) {
+      const double yj = ym[j];
+      ym[j] = yj + d[j];
+      const double dj = ym[j] - yj;
+      AB_TRY(ab_coupling_rhs(ctx, r, psim, ym, r->sh_fp));
+      ym[j] = yj;
+      for (int i = 0; i < ny; i++) A[i + (size_t)j * ny] = (r->sh_fp[i] - g0[i]) / dj * ((s1 - s0) * r->dt);
+    }
+    AB_CHECK(ab_coupling_expm(ny, A, E, work, ipiv) == 0, AB_E_NUMERIC,
+             "periodic: the matrix exponential of the linearised rotor failed at psi = %g deg", psim / AB_DEG);
+    cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, ny, ny, ny, 1.0, E, ny, J, ny, 0.0, P, ny);
+    memcpy(J, P, nn * sizeof *J);
+    ab_coupling_rotor_state_set(r, ym); /* the multistep history restarts after the differences */
+  }
+  for (; at < nsteps; at++) AB_TRY(ab_coupling_rotor_step(ctx, r));
+  if (frac > 1) {
+    /* the rows of blade k become blade k + 1's, as shoot relabels its end state */
+    for (int j = 0; j < ny; j++)
+      for (int b = 0; b < r->nb; b++)
+        memcpy(P + (size_t)j * ny + (size_t)((b + 1) % r->nb) * (size_t)m, J + (size_t)j * ny + (size_t)b * (size_t)m,
+               (size_t)m * sizeof *P);
+    for (int j = 0; j < ny; j++)
+      for (int i = m * r->nb; i < ny; i++) P[i + (size_t)j * ny] = J[i + (size_t)j * ny];
+    memcpy(J, P, nn * sizeof *J);
+  }
+cleanup:
+  r->psi = psi0;
+  r->time = t0;
+  ab_coupling_rotor_history_reset(r);
+  ab_free(A);
+  ab_free(E);
+  ab_free(P);
+  ab_free(work);
+  ab_free(ym);
+  ab_free(g0);
+  ab_free(d);
+  ab_free(ipiv);
+  return st;
+}
+
 static int map_frac(const ab_coupling_rotor *r, int symmetric) {
   return symmetric && r->nb > 1 && r->spr % r->nb == 0 && !r->blades_differ ? r->nb : 1;
 }
@@ -355,13 +435,25 @@ static ab_status newton(ab_ctx *ctx, ab_coupling_rotor *r, const ab_coupling_per
   const int reuse =
       o->reuse_jacobian && r->jac_ok && r->jac_frac == frac && r->jac_omega == r->Omega && r->jac_H == r->H;
   if (!reuse) r->jac_ok = 0;
+  /* the linearised monodromy first (approx_jacobian), forward differences once it is slow */
+  const int nseg = o->approx_jacobian > 0 ? (o->approx_jacobian + frac - 1) / frac : 0;
+  int approx = o->reuse_jacobian && nseg > 0 && (!r->inflow_uniform || r->inflow_frozen), japprox = 0;
   for (int it = 0; it < itmax && res > o->tol; it++) {
     if (!r->jac_ok || !o->reuse_jacobian) {
-      /* J = d(S Phi)/dy0 at y0: shoot(y0) = f + y0 */
-      for (int i = 0; i < ny; i++) r->sh_yp[i] = f[i] + y0[i];
-      memcpy(r->sh_lu, r->sh_yp, (size_t)ny * sizeof *y0); /* keep shoot(y0) while jacobian() uses sh_yp */
-      ab_status js = jacobian(NULL, r, y0, r->sh_lu, frac, fd, r->jac);
-      shots += ny;
+      ab_status js = AB_OK;
+      japprox = approx;
+      if (approx) {
+        js = lin_jacobian(NULL, r, y0, frac, nseg, fd, r->jac);
+        shots++;
+        if (js != AB_OK) japprox = approx = 0; /* forward differences below */
+      }
+      if (!japprox) {
+        /* J = d(S Phi)/dy0 at y0: shoot(y0) = f + y0 */
+        for (int i = 0; i < ny; i++) r->sh_yp[i] = f[i] + y0[i];
+        memcpy(r->sh_lu, r->sh_yp, (size_t)ny * sizeof *y0); /* keep shoot(y0) while jacobian() uses sh_yp */
+        js = jacobian(NULL, r, y0, r->sh_lu, frac, fd, r->jac);
+        shots += ny;
+      }
       rev->jacobians++;
       if (js == AB_E_DIVERGED) goto fail; /* a perturbed state diverged: not a periodic solve for Newton */
       if (js != AB_OK) AB_TRY(jacobian(ctx, r, y0, r->sh_lu, frac, fd, r->jac)); /* again, for the message */
@@ -389,16 +481,20 @@ static ab_status newton(ab_ctx *ctx, ab_coupling_rotor *r, const ab_coupling_per
       if (res1 < res) break;
     }
     if (!(res1 < res)) {
-      /* no progress: a fresh Jacobian once, else give up */
-      if (o->reuse_jacobian && rev->jacobians == 0) {
+      /* no progress: a fresh Jacobian once (by forward differences after a linearised one), else give up */
+      if (o->reuse_jacobian && (rev->jacobians == 0 || japprox)) {
         r->jac_ok = 0;
+        approx = japprox = 0;
         continue;
       }
       break;
     }
     memcpy(y0, r->sh_best, (size_t)ny * sizeof *y0);
     memcpy(f, r->sh_yp, (size_t)ny * sizeof *f);
-    if (o->reuse_jacobian && res1 > 0.5 * res) r->jac_ok = 0; /* slow: refresh the monodromy */
+    if (o->reuse_jacobian && res1 > 0.5 * res) {
+      r->jac_ok = 0; /* slow: refresh the monodromy, by forward differences after a linearised one */
+      if (japprox) approx = 0;
+    }
     res = res1;
     rev->newton = it + 1;
     rev->res[rev->n_res++] = res;

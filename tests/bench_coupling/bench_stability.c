@@ -16,8 +16,18 @@ static double cpu(void) {
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-/* trim at (omega, mu) then stability; times of the stability call and of the whole point */
-static int point(ab_ctx *ctx, const ab_input_model *m, double omega, double mu, ab_coupling_stab_method meth,
+/* A sweep's previous point, as `aeroblade stability --rpm` keeps it (cli/cmd_stability.c): periodic state and
+ * controls */
+typedef struct warm {
+  int have, ny;
+  double y[512];
+  ab_coupling_controls c;
+} warm;
+
+/* trim at (omega, mu) then stability, with the periodic solves' options of `aeroblade stability` (the linearised
+ * Newton Jacobian, 16 segments per revolution) and, given w, from its state and controls (w then takes this
+ * point's); times of the stability call and of the whole point */
+static int point(ab_ctx *ctx, const ab_input_model *m, double omega, double mu, ab_coupling_stab_method meth, warm *w,
                  double *t_stab, double *t_all, int *nmodes, double *least) {
   ab_coupling_blade *bl = NULL;
   ab_coupling_rotor *rot = NULL;
@@ -30,6 +40,7 @@ static int point(ab_ctx *ctx, const ab_input_model *m, double omega, double mu, 
   o.omega = omega;
   ab_coupling_trim_opts_default(&to);
   to.ct = 0.0065;
+  to.periodic.approx_jacobian = 16;
   ab_coupling_stab_opts_default(&so);
   so.method = meth;
   const double c0 = cpu();
@@ -39,7 +50,17 @@ static int point(ab_ctx *ctx, const ab_input_model *m, double omega, double mu, 
     ab_coupling_rotor_set_flight(rot, mu, 0.0);
     st = ab_coupling_rotor_init(ctx, rot, 0.0, 1);
   }
+  if (st == AB_OK && w && w->have && w->ny == ab_coupling_rotor_n_state(rot)) {
+    ab_coupling_rotor_state_set(rot, w->y);
+    ab_coupling_rotor_set_controls(rot, &w->c);
+  }
   if (st == AB_OK) st = ab_coupling_trim(ctx, rot, &to, &tr);
+  if (st == AB_OK && w && ab_coupling_rotor_n_state(rot) <= (int)(sizeof w->y / sizeof w->y[0])) {
+    w->ny = ab_coupling_rotor_n_state(rot);
+    ab_coupling_rotor_state_get(rot, w->y);
+    ab_coupling_rotor_get_controls(rot, &w->c);
+    w->have = 1;
+  }
   const double c1 = cpu();
   if (st == AB_OK) st = ab_coupling_stability(ctx, rot, &so, &res);
   const double c2 = cpu();
@@ -70,21 +91,21 @@ int main(void) {
   ab_ctx_create(&ctx);
   if (ab_input_model_read(ctx, AB_EXAMPLES_DIR "/ghm.yaml", &m) != AB_OK) return 1;
   const double W = m->rotor.omega;
-  bad += point(ctx, m, W, 0.0, AB_COUPLING_STAB_EIGEN, &ts, &ta, &n, &least);
+  bad += point(ctx, m, W, 0.0, AB_COUPLING_STAB_EIGEN, NULL, &ts, &ta, &n, &least);
   printf("hover eigen, Peters-HaQuang: %d modes, stability %.1f ms (target <= 20 ms), point with trim %.1f ms\n", n,
          1e3 * ts, 1e3 * ta);
-  bad += point(ctx, m, W, 0.0, AB_COUPLING_STAB_FLOQUET, &ts, &ta, &n, &least);
+  bad += point(ctx, m, W, 0.0, AB_COUPLING_STAB_FLOQUET, NULL, &ts, &ta, &n, &least);
   printf("hover Floquet, Peters-HaQuang: %d modes, stability %.1f ms\n", n, 1e3 * ts);
-  bad += point(ctx, m, W, 0.3, AB_COUPLING_STAB_FLOQUET, &ts, &ta, &n, &least);
+  bad += point(ctx, m, W, 0.3, AB_COUPLING_STAB_FLOQUET, NULL, &ts, &ta, &n, &least);
   printf("mu 0.3 Floquet, Peters-HaQuang: %d modes, stability %.1f ms (target <= 200 ms), point with trim %.1f ms\n", n,
          1e3 * ts, 1e3 * ta);
   m->aero.inflow = AB_INPUT_INFLOW_PETERS_HE;
   m->aero.harmonics = 4;
   m->aero.polynomials = 4;
-  bad += point(ctx, m, W, 0.0, AB_COUPLING_STAB_EIGEN, &ts, &ta, &n, &least);
+  bad += point(ctx, m, W, 0.0, AB_COUPLING_STAB_EIGEN, NULL, &ts, &ta, &n, &least);
   printf("hover eigen, Peters-He M = 4: %d modes, stability %.1f ms (target <= 20 ms), point with trim %.1f ms\n", n,
          1e3 * ts, 1e3 * ta);
-  bad += point(ctx, m, W, 0.3, AB_COUPLING_STAB_FLOQUET, &ts, &ta, &n, &least);
+  bad += point(ctx, m, W, 0.3, AB_COUPLING_STAB_FLOQUET, NULL, &ts, &ta, &n, &least);
   printf("mu 0.3 Floquet, Peters-He M = 4: %d modes, stability %.1f ms (target <= 200 ms), point with trim %.1f ms\n",
          n, 1e3 * ts, 1e3 * ta);
   /* the GHM rotor on the representative fuselage of examples/ghm_body.yaml (pitch and roll on the landing gear, hub
@@ -93,12 +114,12 @@ int main(void) {
   ab_input_model *mb = NULL;
   if (ab_input_model_read(ctx, AB_EXAMPLES_DIR "/ghm_body.yaml", &mb) != AB_OK) return 1;
   m->body = mb->body;
-  bad += point(ctx, m, W, 0.0, AB_COUPLING_STAB_FLOQUET, &ts, &ta, &n, &least);
+  bad += point(ctx, m, W, 0.0, AB_COUPLING_STAB_FLOQUET, NULL, &ts, &ta, &n, &least);
   printf(
       "GHM on a pitch/roll body, hover Floquet, Peters-He M = 4: %d modes, stability %.1f ms, point with trim %.1f "
       "ms\n",
       n, 1e3 * ts, 1e3 * ta);
-  bad += point(ctx, m, W, 0.3, AB_COUPLING_STAB_FLOQUET, &ts, &ta, &n, &least);
+  bad += point(ctx, m, W, 0.3, AB_COUPLING_STAB_FLOQUET, NULL, &ts, &ta, &n, &least);
   printf(
       "GHM on a pitch/roll body, mu 0.3 Floquet, Peters-He M = 4: %d modes, stability %.1f ms (target <= 200 ms), "
       "point with trim %.1f ms\n",
@@ -106,14 +127,15 @@ int main(void) {
   m->body.mass[AB_INPUT_BODY_PITCH] = m->body.mass[AB_INPUT_BODY_ROLL];
   m->body.stiffness[AB_INPUT_BODY_PITCH] = m->body.stiffness[AB_INPUT_BODY_ROLL];
   m->body.damping[AB_INPUT_BODY_PITCH] = m->body.damping[AB_INPUT_BODY_ROLL];
-  bad += point(ctx, m, W, 0.0, AB_COUPLING_STAB_EIGEN, &ts, &ta, &n, &least);
+  bad += point(ctx, m, W, 0.0, AB_COUPLING_STAB_EIGEN, NULL, &ts, &ta, &n, &least);
   printf(
       "GHM on an isotropic pitch/roll body, hover eigen, Peters-He M = 4: %d modes, stability %.1f ms (target <= 20 "
       "ms), point with trim %.1f ms\n",
       n, 1e3 * ts, 1e3 * ta);
   double bsweep = 0.0, bsweep_stab = 0.0;
+  warm wb = {0};
   for (int k = 0; k < 31; k++) {
-    bad += point(ctx, m, W * (0.8 + 0.4 * k / 30.0), 0.0, AB_COUPLING_STAB_EIGEN, &ts, &ta, &n, &least);
+    bad += point(ctx, m, W * (0.8 + 0.4 * k / 30.0), 0.0, AB_COUPLING_STAB_EIGEN, &wb, &ts, &ta, &n, &least);
     bsweep += ta;
     bsweep_stab += ts;
   }
@@ -125,8 +147,9 @@ int main(void) {
   ab_input_model_destroy(&mb);
   m->aero.inflow = AB_INPUT_INFLOW_PETERS_HAQUANG;
   double sweep = 0.0, sweep_stab = 0.0;
+  warm ws = {0};
   for (int k = 0; k < 31; k++) {
-    bad += point(ctx, m, W * (0.8 + 0.4 * k / 30.0), 0.0, AB_COUPLING_STAB_EIGEN, &ts, &ta, &n, &least);
+    bad += point(ctx, m, W * (0.8 + 0.4 * k / 30.0), 0.0, AB_COUPLING_STAB_EIGEN, &ws, &ts, &ta, &n, &least);
     sweep += ta;
     sweep_stab += ts;
   }
