@@ -46,11 +46,14 @@ ab_status ab_cli_trim_point(ab_ctx *ctx, const ab_input_model *model, const ab_c
 struct cJSON;
 void ab_cli_json_trim_state(struct cJSON *j, const ab_coupling_trim_result *tr);
 
-/* A sweep's previous point: its periodic state and controls, the next point's first guess (have = 0: none). */
+/* A sweep's previous point: its periodic state and controls, the next point's first guess (have = 0: none), and its
+ * trim's Jacobian (nj controls, 0: none; ab_coupling_trim_result), the next trim's first. */
 typedef struct ab_cli_warm {
   int ny, have;
   double *y;
   ab_coupling_controls c;
+  int nj;
+  double J[9];
 } ab_cli_warm;
 
 /* One point of `stability`: a rotor on blade bl (built from model at omega) at rotor speed omega [rad/s] and advance

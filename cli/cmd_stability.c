@@ -34,7 +34,10 @@ ab_status ab_cli_stability_point(ab_ctx *ctx, const ab_input_model *model, const
   ab_coupling_rotor_set_controls(rot, &c);
   AB_TRY(ab_coupling_rotor_init(ctx, rot, 0.0, 1));
   const int ny = ab_coupling_rotor_n_state(rot);
-  if (w && w->have && w->ny == ny) {
+  /* warm: from the previous point's periodic state, Newton at once (no fixed-point revolutions, whose inflow resets
+   * would undo the start) */
+  const int warm = w && w->have && w->ny == ny;
+  if (warm) {
     ab_coupling_rotor_state_set(rot, w->y);
     if (trim) ab_coupling_rotor_set_controls(rot, &w->c);
   }
@@ -44,13 +47,23 @@ ab_status ab_cli_stability_point(ab_ctx *ctx, const ab_input_model *model, const
     ab_coupling_trim_opts_default(&to);
     to.ct = ct;
     to.periodic.approx_jacobian = AB_CLI_STAB_LIN_SEGMENTS;
+    if (warm) to.periodic.init_revs = 0;
+    if (warm && w->nj > 0) {
+      to.n_jacobian = w->nj;
+      memcpy(to.jacobian, w->J, sizeof to.jacobian);
+    }
     AB_TRY(ab_coupling_trim(ctx, rot, &to, &tr));
+    if (w && tr.n_jacobian > 0) {
+      w->nj = tr.n_jacobian;
+      memcpy(w->J, tr.jacobian, sizeof w->J);
+    }
   } else {
     ab_coupling_periodic_opts po;
     ab_coupling_rev rev;
     ab_coupling_periodic_opts_default(&po);
     po.reuse_jacobian = 1;
     po.approx_jacobian = AB_CLI_STAB_LIN_SEGMENTS;
+    if (warm) po.init_revs = 0;
     AB_TRY(ab_coupling_rotor_periodic(ctx, rot, &po, &rev));
   }
   ab_coupling_rotor_get_controls(rot, &c);
@@ -91,7 +104,7 @@ int ab_cli_stability(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
   ab_input_model *model = NULL;
   ab_coupling_stab_result **res = NULL;
   double *rpm = NULL, *coll_used = NULL, ct = 0.0, coll = 0.0, mu = 0.0, zg = 0.0;
-  ab_cli_warm warm = {0, 0, NULL, {0.0, 0.0, 0.0}};
+  ab_cli_warm warm = {0, 0, NULL, {0.0, 0.0, 0.0}, 0, {0.0}};
   char **fail = NULL;
   int n_fail = 0;
   int n_rpm = 0, multi = 0, modes = 0;

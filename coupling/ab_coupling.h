@@ -283,6 +283,10 @@ typedef struct ab_coupling_trim_opts {
   double continuation; /* wind-tunnel trim above this advance ratio (default 0.1; 0 = off) is reached through
                           trims at equal steps of mu no larger than it, each starting from the previous one */
   ab_coupling_periodic_opts periodic;
+  int n_jacobian;     /* 1 (hover) or 3 (wind-tunnel trim): start from jacobian instead of a finite-difference one
+                         when the trim has as many controls (a sweep's previous point: ab_coupling_trim_result's);
+                         rebuilt by finite differences when an iteration does not reduce the residual; 0 (default) */
+  double jacobian[9]; /* d(CT, beta_1c, beta_1s) / d(collective, cyclic_c, cyclic_s) [1/rad], row-major n x n */
 } ab_coupling_trim_opts;
 void ab_coupling_trim_opts_default(ab_coupling_trim_opts *o);
 
@@ -293,6 +297,9 @@ typedef struct ab_coupling_trim_result {
   double residual_norm; /* max of |residual_i| / tol_i */
   ab_coupling_controls controls;
   ab_coupling_rev rev; /* averages at the trimmed state */
+  int n_jacobian;      /* the controls trimmed (1 or 3) and the Jacobian of the last iteration (finite differences,
+                          Broyden-updated; row-major, 1/rad); n_jacobian 0 when none was made (trimmed at once) */
+  double jacobian[9];
 } ab_coupling_trim_result;
 
 /* Trim from the rotor's current controls (hover: collective; wind-tunnel: collective and cyclic) by

@@ -443,8 +443,10 @@ static ab_status newton(ab_ctx *ctx, ab_coupling_rotor *r, const ab_coupling_per
       ab_status js = AB_OK;
       japprox = approx;
       if (approx) {
+        /* its trajectory and its right-hand sides, counted in maps */
+        const int per_map = (r->spr / frac) * (r->integ == AB_COUPLING_ETDRK4 || r->integ == AB_COUPLING_RK4 ? 4 : 1);
         js = lin_jacobian(NULL, r, y0, frac, nseg, fd, r->jac);
-        shots++;
+        shots += 1 + (nseg * (ny + 1) + per_map - 1) / per_map;
         if (js != AB_OK) japprox = approx = 0; /* forward differences below */
       }
       if (!japprox) {

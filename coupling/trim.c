@@ -18,6 +18,8 @@ void ab_coupling_trim_opts_default(ab_coupling_trim_opts *o) {
   o->max_step = 2.0 * AB_DEG;
   o->continuation = 0.1;
   ab_coupling_periodic_opts_default(&o->periodic);
+  o->n_jacobian = 0;
+  for (int i = 0; i < 9; i++) o->jacobian[i] = 0.0;
 }
 
 static void set_x(ab_coupling_rotor *r, int nx, const double *x) {
@@ -149,6 +151,11 @@ ab_status ab_coupling_trim(ab_ctx *ctx, ab_coupling_rotor *r, const ab_coupling_
   const double mu = r->mu, lf = r->lambda_free;
   const int wt = o.wind_tunnel < 0 ? (mu > 0.0) : o.wind_tunnel;
   nx = wt ? 3 : 1;
+  if (o.n_jacobian == nx) {
+    /* the caller's Jacobian (a sweep's previous point) */
+    memcpy(J, o.jacobian, (size_t)(nx * nx) * sizeof *J);
+    have_jac = 1;
+  }
   x[0] = r->ctrl.collective;
   x[1] = r->ctrl.cyclic_c;
   x[2] = r->ctrl.cyclic_s;
@@ -192,6 +199,8 @@ ab_status ab_coupling_trim(ab_ctx *ctx, ab_coupling_rotor *r, const ab_coupling_
   out->residual_norm = norm;
   ab_coupling_rotor_get_controls(r, &out->controls);
   out->rev = rev;
+  out->n_jacobian = have_jac ? nx : 0;
+  if (have_jac) memcpy(out->jacobian, J, (size_t)(nx * nx) * sizeof *J);
   out->converged = norm <= 1.0;
   AB_CHECK(out->converged, AB_E_NO_CONVERGENCE,
            "trim did not converge in %d iterations: CT - target = %.3g (tolerance %.3g), beta_1c = %.3g deg, "

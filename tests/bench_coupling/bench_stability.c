@@ -16,11 +16,11 @@ static double cpu(void) {
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-/* A sweep's previous point, as `aeroblade stability --rpm` keeps it (cli/cmd_stability.c): periodic state and
- * controls */
+/* A sweep's previous point, as `aeroblade stability --rpm` keeps it (cli/cmd_stability.c): periodic state,
+ * controls and the trim's Jacobian */
 typedef struct warm {
-  int have, ny;
-  double y[512];
+  int have, ny, nj;
+  double y[512], J[9];
   ab_coupling_controls c;
 } warm;
 
@@ -53,6 +53,9 @@ static int point(ab_ctx *ctx, const ab_input_model *m, double omega, double mu, 
   if (st == AB_OK && w && w->have && w->ny == ab_coupling_rotor_n_state(rot)) {
     ab_coupling_rotor_state_set(rot, w->y);
     ab_coupling_rotor_set_controls(rot, &w->c);
+    to.periodic.init_revs = 0;
+    to.n_jacobian = w->nj;
+    memcpy(to.jacobian, w->J, sizeof to.jacobian);
   }
   if (st == AB_OK) st = ab_coupling_trim(ctx, rot, &to, &tr);
   if (st == AB_OK && w && ab_coupling_rotor_n_state(rot) <= (int)(sizeof w->y / sizeof w->y[0])) {
@@ -60,6 +63,10 @@ static int point(ab_ctx *ctx, const ab_input_model *m, double omega, double mu, 
     ab_coupling_rotor_state_get(rot, w->y);
     ab_coupling_rotor_get_controls(rot, &w->c);
     w->have = 1;
+    if (tr.n_jacobian > 0) {
+      w->nj = tr.n_jacobian;
+      memcpy(w->J, tr.jacobian, sizeof w->J);
+    }
   }
   const double c1 = cpu();
   if (st == AB_OK) st = ab_coupling_stability(ctx, rot, &so, &res);

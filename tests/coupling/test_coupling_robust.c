@@ -358,6 +358,91 @@ static void test_ghm_trim(ab_ctx *ctx, const ab_input_model *model, const ab_mod
   }
 }
 
+/* A GHM rotor at advance ratio mu and controls c, at rest (inflow from momentum). */
+static ab_status ghm_rotor_at(ab_ctx *ctx, const ab_input_model *model, const ab_modal_reduced *red, double mu,
+                              const ab_coupling_controls *c, ab_coupling_rotor **rot) {
+  ab_status st = ab_coupling_rotor_create(ctx, model, red, NULL, rot);
+  if (st == AB_OK) {
+    ab_coupling_rotor_set_flight(*rot, mu, 0.0);
+    ab_coupling_rotor_set_controls(*rot, c);
+    st = ab_coupling_rotor_init(ctx, *rot, 0.0, 1);
+  }
+  return st;
+}
+
+/* The linearised Newton Jacobian (periodic opts approx_jacobian, as `aeroblade stability` runs it) on the GHM at
+ * mu = 0.2 (ghm_periodic's controls): the periodic state of forward-difference Newton (both to 1e-10) in fewer
+ * revolutions; and a wind-tunnel trim started from a previous trim's Jacobian (trim opts n_jacobian) reaches its
+ * controls. (At mu = 0.3 and test_shooting_ghm's controls, deep in retreating-blade stall, the two Newton paths
+ * end on periodic states 3e-4 apart, each with a residual below 1e-11: the map is not smooth there.) */
+static void test_ghm_linearised(ab_ctx *ctx, const ab_input_model *model, const ab_modal_reduced *red) {
+  const ab_coupling_controls ctl = {8.0 * AB_DEG, 2.0 * AB_DEG, -3.0 * AB_DEG};
+  double ys[2][512];
+  ab_coupling_rev rv[2];
+  int ny = 0;
+  for (int k = 0; k < 2; k++) {
+    ab_coupling_rotor *rot = NULL;
+    ab_coupling_periodic_opts po;
+    ab_coupling_periodic_opts_default(&po);
+    po.tol = 1e-10;
+    po.reuse_jacobian = k;
+    po.approx_jacobian = k ? 16 : 0;
+    ab_status st = ghm_rotor_at(ctx, model, red, 0.2, &ctl, &rot);
+    if (st == AB_OK) st = ab_coupling_rotor_periodic(ctx, rot, &po, &rv[k]);
+    AB_TEST_CHECK(st == AB_OK, "GHM mu 0.2 periodic, %s Jacobian (%s)", k ? "linearised" : "forward-difference",
+                  ab_status_name(st));
+    if (st != AB_OK) ab_test_print_errors(ctx);
+    ny = rot ? ab_coupling_rotor_n_state(rot) : 0;
+    if (st == AB_OK && ny <= 512) ab_coupling_rotor_state_get(rot, ys[k]);
+    print_res(k ? "GHM mu 0.2, linearised Jacobian" : "GHM mu 0.2, forward differences", &rv[k]);
+    ab_coupling_rotor_destroy(&rot);
+  }
+  if (ny > 0 && ny <= 512) {
+    double d = 0.0, sc = 0.0;
+    for (int i = 0; i < ny; i++) {
+      d = fmax(d, fabs(ys[1][i] - ys[0][i]));
+      sc = fmax(sc, fabs(ys[0][i]));
+    }
+    printf("GHM mu 0.2: linearised-Jacobian state against forward differences' max |dy| %.3e (max |y| %.3g)\n", d, sc);
+    AB_TEST_CHECK(d <= 1e-7 * sc, "GHM mu 0.2: linearised Jacobian, the same periodic state (1e-7 of max |y|: %.3e)",
+                  d);
+  }
+  AB_TEST_CHECK(rv[1].revs < rv[0].revs, "GHM mu 0.2: the linearised Jacobian saves revolutions (%d < %d)", rv[1].revs,
+                rv[0].revs);
+  /* trim twice: the second from the first's Jacobian, a degree of collective off */
+  ab_coupling_trim_result tr[2];
+  for (int k = 0; k < 2; k++) {
+    ab_coupling_rotor *rot = NULL;
+    ab_coupling_trim_opts to;
+    ab_coupling_trim_opts_default(&to);
+    to.ct = 0.0065;
+    to.continuation = 0.0;
+    to.periodic.approx_jacobian = 16;
+    ab_coupling_controls c = ctl;
+    if (k == 1) {
+      to.n_jacobian = tr[0].n_jacobian;
+      memcpy(to.jacobian, tr[0].jacobian, sizeof to.jacobian);
+      c = tr[0].controls;
+      c.collective += 1.0 * AB_DEG;
+    }
+    ab_status st = ghm_rotor_at(ctx, model, red, 0.2, &c, &rot);
+    if (st == AB_OK) st = ab_coupling_trim(ctx, rot, &to, &tr[k]);
+    AB_TEST_CHECK(st == AB_OK && tr[k].converged && tr[k].n_jacobian == 3, "GHM mu 0.2 trim %d (%s), its Jacobian", k,
+                  ab_status_name(st));
+    if (st != AB_OK) ab_test_print_errors(ctx);
+    ab_coupling_rotor_destroy(&rot);
+    if (st != AB_OK) return;
+  }
+  const double dc = fmax(fabs(tr[1].controls.collective - tr[0].controls.collective),
+                         fmax(fabs(tr[1].controls.cyclic_c - tr[0].controls.cyclic_c),
+                              fabs(tr[1].controls.cyclic_s - tr[0].controls.cyclic_s)));
+  printf("GHM mu 0.2 trim from the previous Jacobian: %d iterations (first trim %d), controls %.2e deg apart\n",
+         tr[1].iterations, tr[0].iterations, dc / AB_DEG);
+  /* both within the trim's tolerances (CT 1e-7, beta 1e-6 rad): controls to about 1e-5 rad */
+  AB_TEST_CHECK(dc <= 1e-3 * AB_DEG, "GHM mu 0.2: the trim from the previous Jacobian, the same controls (%.2e deg)",
+                dc / AB_DEG);
+}
+
 /* Model A, 2 undamped modes (no drag: the lag mode has no damping at all): Newton shooting from rest. */
 static void test_model_a_periodic(ab_ctx *ctx) {
   ab_input_model *mod = NULL;
@@ -436,6 +521,7 @@ int main(void) {
     test_shooting_ghm(ctx, model, bl->red);
     test_etd_vs_rk4(ctx, model, bl->red);
     test_ghm_trim(ctx, model, bl->red);
+    test_ghm_linearised(ctx, model, bl->red);
     test_peters_he_88(ctx, model);
   }
   test_model_a_trim(ctx);
