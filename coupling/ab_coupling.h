@@ -244,8 +244,14 @@ typedef struct ab_coupling_periodic_opts {
   int symmetric;   /* 1 (default): the 1/Nb-revolution map when the steps per revolution divide by Nb */
   int equilibrium; /* AUTO: 1 (default) solves the hover of an axisymmetric rotor without Nb/rev inflow harmonics as an
                       equilibrium (Newton on the right-hand side, then one shot to measure it); 0: always shoot */
-  int reuse_jacobian; /* 1: keep the rotor's last monodromy when it is of the same map and Omega, and recompute it
-                         only when an iteration does not reduce the residual tenfold (trim; default 0) */
+  int reuse_jacobian;  /* 1: keep the rotor's last monodromy when it is of the same map and Omega, and recompute it
+                          only when an iteration does not reduce the residual tenfold (trim; default 0) */
+  int approx_jacobian; /* with reuse_jacobian: N > 0 builds a monodromy as the product of the exponentials e^{A h} of
+                          the right-hand side's Jacobian A (forward differences) at the middles of N segments per
+                          revolution of the trajectory (N (n_state + 1) right-hand sides instead of a map per state);
+                          an iteration that gains less than a factor 2 with it recomputes the monodromy by forward
+                          differences. Not with an algebraic (unfrozen uniform) inflow. 0 (default): forward
+                          differences always */
 } ab_coupling_periodic_opts;
 void ab_coupling_periodic_opts_default(ab_coupling_periodic_opts *o);
 
@@ -294,6 +300,10 @@ typedef struct ab_coupling_trim_opts {
   double continuation; /* wind-tunnel trim above this advance ratio (default 0.1; 0 = off) is reached through
                           trims at equal steps of mu no larger than it, each starting from the previous one */
   ab_coupling_periodic_opts periodic;
+  int n_jacobian;     /* 1 (hover) or 3 (wind-tunnel trim): start from jacobian instead of a finite-difference one
+                         when the trim has as many controls (a sweep's previous point: ab_coupling_trim_result's);
+                         rebuilt by finite differences when an iteration does not reduce the residual; 0 (default) */
+  double jacobian[9]; /* d(CT, beta_1c, beta_1s) / d(collective, cyclic_c, cyclic_s) [1/rad], row-major n x n */
 } ab_coupling_trim_opts;
 void ab_coupling_trim_opts_default(ab_coupling_trim_opts *o);
 
@@ -304,6 +314,9 @@ typedef struct ab_coupling_trim_result {
   double residual_norm; /* max of |residual_i| / tol_i */
   ab_coupling_controls controls;
   ab_coupling_rev rev; /* averages at the trimmed state */
+  int n_jacobian;      /* the controls trimmed (1 or 3) and the Jacobian of the last iteration (finite differences,
+                          Broyden-updated; row-major, 1/rad); n_jacobian 0 when none was made (trimmed at once) */
+  double jacobian[9];
 } ab_coupling_trim_result;
 
 /* Trim from the rotor's current controls (hover: collective; wind-tunnel: collective and cyclic) by
