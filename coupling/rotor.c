@@ -992,6 +992,22 @@ static void root_loads_aero(const ab_coupling_rotor *r, int b, double out[6]);
 static void root_loads(const ab_coupling_rotor *r, double psib, const double *q, const double *qd, const double *qdd,
                        const ab_coupling_hub *hm, int steady, const double *zq, const double aero[6], double out[6]);
 static void lq_products(const ab_coupling_rotor *r, const double *q, double *z);
+static double dot_n(int n, const double *a, const double *b);
+
+/* H += blade root loads L (blade frame, about the root point at e on the blade axis) of the blade at azimuth psib, in
+ * the hub frame about the rotor centre. */
+static void hub_add(double H[6], double psib, double e, const double L[6]) {
+  const double c = cos(psib), s = sin(psib);
+  const double Fh[3] = {c * L[0] - s * L[1], s * L[0] + c * L[1], L[2]};
+  const double Mh[3] = {c * L[3] - s * L[4], s * L[3] + c * L[4], L[5]};
+  const double P[3] = {e * c, e * s, 0.0};
+  H[0] += Fh[0];
+  H[1] += Fh[1];
+  H[2] += Fh[2];
+  H[3] += Mh[0] + P[1] * Fh[2] - P[2] * Fh[1];
+  H[4] += Mh[1] + P[2] * Fh[0] - P[0] * Fh[2];
+  H[5] += Mh[2] + P[0] * Fh[1] - P[1] * Fh[0];
+}
 
 /* Hub loads H (hub frame, about the rotor centre) of all blades at blade-0 azimuth psi, states y, accelerations
  * qdd (nb x n), hub motion hm; the root loads of each blade (blade frame) into root (NULL: not kept). steady = 0
@@ -1016,16 +1032,56 @@ static void hub_loads(ab_coupling_rotor *r, double psi, const double *y, const d
     if (root)
       for (int d = 0; d < 6; d++) root[b][d] = L[d];
     /* blade -> hub frame: X = c x - s y, Y = s x + c y; root point at e (c, s, 0) */
-    const double c = cos(psib), s = sin(psib);
-    const double Fh[3] = {c * L[0] - s * L[1], s * L[0] + c * L[1], L[2]};
-    const double Mh[3] = {c * L[3] - s * L[4], s * L[3] + c * L[4], L[5]};
-    const double P[3] = {r->e * c, r->e * s, 0.0};
-    H[0] += Fh[0];
-    H[1] += Fh[1];
-    H[2] += Fh[2];
-    H[3] += Mh[0] + P[1] * Fh[2] - P[2] * Fh[1];
-    H[4] += Mh[1] + P[2] * Fh[0] - P[0] * Fh[2];
-    H[5] += Mh[2] + P[0] * Fh[1] - P[1] * Fh[0];
+    hub_add(H, psib, r->e, L);
+  }
+}
+
+/* The part of a blade's root loads (blade frame, about the root point) that is linear in the accelerations: of the
+ * modal accelerations qdd and the hub's linear and angular accelerations (t: ex, wdy, wdz), at the deflections q with
+ * their products zq (root_loads without its aerodynamic, centrifugal, Coriolis and hub-rate terms). */
+static void root_loads_accel(const ab_coupling_rotor *r, const double *q, const double *qdd, const hub_terms *t,
+                             const double *zq, double out[6]) {
+  const int n = r->n;
+  const double e = r->e, m = r->lq_m, S1 = r->lq_s1, S2 = r->lq_s2, *ex = t->ex;
+  const double *Au = r->hubv, *Av = Au + n, *Aw = Av + n, *Bu = Aw + n, *Bv = Bu + n, *Bw = Bv + n;
+  enum { UU = 0, UV = 1, UW = 2, VU = 3, VV = 4, VW = 5, WU = 6, WV = 7 };
+  const double *z[8];
+  for (int ab = 0; ab < 8; ab++) z[ab] = zq + (size_t)ab * n;
+  const double Auq = dot_n(n, Au, q), Avq = dot_n(n, Av, q), Awq = dot_n(n, Aw, q);
+  const double Buq = dot_n(n, Bu, q), Bvq = dot_n(n, Bv, q), Bwq = dot_n(n, Bw, q);
+  const double Auqdd = dot_n(n, Au, qdd), Avqdd = dot_n(n, Av, qdd), Awqdd = dot_n(n, Aw, qdd);
+  const double Bvqdd = dot_n(n, Bv, qdd), Bwqdd = dot_n(n, Bw, qdd);
+  out[0] = -Auqdd - ex[0] * m;
+  out[1] = -Avqdd - ex[1] * m - t->wdz * S1;
+  out[2] = -Awqdd - ex[2] * m + t->wdy * S1;
+  const double vf2 = -dot_n(n, z[VW], qdd) - ex[2] * Avq + t->wdy * Bvq;
+  const double wf1 = -dot_n(n, z[WV], qdd) - ex[1] * Awq - t->wdz * Bwq;
+  const double wf0 = -dot_n(n, z[WU], qdd) - ex[0] * Awq;
+  const double p0f2 = -(Bwqdd - e * Awqdd) - ex[2] * (S1 - e * m) + t->wdy * (S2 - e * S1) - dot_n(n, z[UW], qdd) -
+                      ex[2] * Auq + t->wdy * Buq;
+  const double p0f1 = -(Bvqdd - e * Avqdd) - ex[1] * (S1 - e * m) - t->wdz * (S2 - e * S1) - dot_n(n, z[UV], qdd) -
+                      ex[1] * Auq - t->wdz * Buq;
+  const double vf0 = -dot_n(n, z[VU], qdd) - ex[0] * Avq;
+  out[3] = vf2 - wf1;
+  out[4] = wf0 - p0f2;
+  out[5] = p0f1 - vf0;
+}
+
+/* Hub loads H (hub frame, about the rotor centre) of the accelerations alone: modal accelerations dqdd (nb x n) and the
+ * hub accelerations of hm (acc, rate_dot), at the states y whose deflection products the last hub_loads kept in
+ * r->zq. The hub loads are affine in the accelerations: this is their derivative, for body_solve's matrix. */
+static void hub_loads_accel(const ab_coupling_rotor *r, double psi, const double *y, const double *dqdd,
+                            const ab_coupling_hub *hm, double H[6]) {
+  const int n = r->n;
+  for (int d = 0; d < 6; d++) H[d] = 0.0;
+  for (int b = 0; b < r->nb; b++) {
+    const double psib = psi + 2.0 * AB_PI * b / r->nb;
+    hub_terms t;
+    double L[6];
+    blade_hub_terms(hm, psib, &t);
+    root_loads_accel(r, y + (size_t)b * 2 * (size_t)n, dqdd + (size_t)b * (size_t)n, &t,
+                     r->zq + (size_t)b * 8 * (size_t)n, L);
+    hub_add(H, psib, r->e, L);
   }
 }
 
@@ -1049,7 +1105,6 @@ static ab_status body_solve(ab_ctx *ctx, ab_coupling_rotor *r, double psi, const
   enum { MZ = AB_COUPLING_MAX_Z };
   double H[6], Q0[MZ], A[MZ * MZ], rhs[MZ];
   lapack_int ipiv[MZ];
-  double *qk = r->zD + nbn * (size_t)nz;
   /* D_bk = M~^-1 (modal hub forcing of a unit acceleration of dof k on blade b), from M~^-1 A_a, M~^-1 B_a */
   const double *mAu = r->mhubv, *mAv = mAu + n, *mAw = mAv + n, *mBv = mAu + 4 * n, *mBw = mAu + 5 * n;
   for (int k = 0; k < nz; k++) {
@@ -1067,17 +1122,12 @@ static ab_status body_solve(ab_ctx *ctx, ab_coupling_rotor *r, double psi, const
   hub_loads(r, psi, y, r->qdd, &r->hubx, r->nb == 1, 1, H, NULL);
   for (int k = 0; k < nz; k++) Q0[k] = body_force(r, k, H);
   for (int k = 0; k < nz; k++) {
-    ab_coupling_hub u = r->hubx;
-    double acc[3], rd[3];
-    body_unit(r, k, acc, rd);
-    for (int d = 0; d < 3; d++) {
-      u.acc[d] += acc[d];
-      u.rate_dot[d] += rd[d];
-    }
-    const double *D = r->zD + (size_t)k * nbn;
-    for (size_t i = 0; i < nbn; i++) qk[i] = r->qdd[i] + D[i];
-    hub_loads(r, psi, y, qk, &u, r->nb == 1, 0, H, NULL);
-    for (int j = 0; j < nz; j++) A[j + MZ * k] = -(body_force(r, j, H) - Q0[j]);
+    /* the hub loads' part linear in the accelerations, of a unit acceleration of dof k and its blade response D_k */
+    ab_coupling_hub u;
+    memset(&u, 0, sizeof u);
+    body_unit(r, k, u.acc, u.rate_dot);
+    hub_loads_accel(r, psi, y, r->zD + (size_t)k * nbn, &u, H);
+    for (int j = 0; j < nz; j++) A[j + MZ * k] = -body_force(r, j, H);
     A[k + MZ * k] += r->zM[k];
   }
   for (int k = 0; k < nz; k++)
