@@ -1,7 +1,7 @@
 /* Benchmark: `simulate examples/ghm.yaml --revs 50` (4 blades, 8 modes, 20 stations, dpsi = 2 deg) with
  * Peters-HaQuang (target real-time factor >= 100 on one core with the default exponential integrator) and Peters-He
  * at 4 harmonics (target >= 50), for each integrator; then GHM trim to CT 0.0065 in hover and at mu = 0.3 (targets
- * 0.1 s and 0.3 s).
+ * 0.1 s and 0.3 s), and `linearize` about each trim (derivatives and the linear model; targets 0.5 s and 2 s).
  * Prints wall-clock and CPU-time real-time factors (the machine is shared: CPU time is the one-core figure).
  * SPDX-License-Identifier: GPL-2.0-or-later */
 #define _POSIX_C_SOURCE 200809L
@@ -70,6 +70,21 @@ static int trim(ab_ctx *ctx, ab_input_model *model, double mu, double target) {
   printf("trim GHM CT 0.0065 mu %.2f (create + trim): %s, %d iterations, CPU %.3f s; target <= %.2f s: %s\n", mu,
          st == AB_OK ? "converged" : ab_status_name(st), st == AB_OK ? tr.iterations : 0, cpu, target,
          cpu <= target ? "met" : "NOT met");
+  /* `linearize` about the trimmed state: the derivatives (20 periodic solves) and the linear model */
+  if (st == AB_OK) {
+    ab_coupling_derivs dv;
+    ab_coupling_lti *L = NULL;
+    const double c1 = cpu_seconds();
+    st = ab_coupling_derivatives(ctx, rot, NULL, &dv);
+    const double c2 = cpu_seconds();
+    if (st == AB_OK) st = ab_coupling_lti_build(ctx, rot, NULL, &L);
+    const double c3 = cpu_seconds(), lin = cpu + c3 - c1, lt = mu > 0.0 ? 2.0 : 0.5;
+    printf(
+        "linearize GHM mu %.2f: derivatives %.3f s, linear model %.3f s (%d states, %d azimuths); with the trim "
+        "%.3f s; target <= %.1f s: %s\n",
+        mu, c2 - c1, c3 - c2, L ? L->nx : 0, L ? L->samples : 0, lin, lt, lin <= lt && st == AB_OK ? "met" : "NOT met");
+    ab_coupling_lti_destroy(&L);
+  }
   ab_coupling_rotor_destroy(&rot);
   ab_coupling_blade_destroy(&bl);
   return st == AB_OK ? 0 : 1;
