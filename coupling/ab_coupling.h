@@ -477,8 +477,11 @@ ab_status ab_coupling_derivatives(ab_ctx *ctx, ab_coupling_rotor *rotor, const a
  * the multiblade tip flap over the span). Jacobians by central differences (fd_step of each state class's scale,
  * input_step of the tip speed, Omega or 1 rad); the hover of an axisymmetric rotor gives a constant multiblade system
  * (one azimuth: exact); otherwise the multiblade matrices are averaged over the periodic orbit's steps of one period
- * (1/Nb revolution for identical blades): time-averaged, `averaged` = 1. The rotor is left at its periodic state. */
-#define AB_COUPLING_LTI_NIN 9
+ * (1/Nb revolution for identical blades): time-averaged, `averaged` = 1. With the model's rotor.speed_dof free or
+ * governed the rotor speed joins the states (about the orbit at the held speed, the governor's integrator at its mean
+ * shaft torque) and the drive torque the inputs. The rotor is left at its periodic state, the speed held. */
+#define AB_COUPLING_LTI_NIN 9 /* the flight inputs; a free or governed speed adds the drive torque Q_drive [N m] */
+#define AB_COUPLING_LTI_NIN_MAX 10
 #define AB_COUPLING_LTI_NOUT 10
 const char *ab_coupling_lti_input_name(int i);
 const char *ab_coupling_lti_output_name(int i);
@@ -495,8 +498,10 @@ typedef struct ab_coupling_lti {
   double y0[AB_COUPLING_LTI_NOUT]; /* the outputs at the operating point (orbit average) */
   double omega, mu;                /* rad/s, advance ratio */
   ab_coupling_controls controls;
-  int averaged; /* 1: time-averaged over the orbit (forward flight or not axisymmetric); 0: exact (hover) */
-  int samples;  /* azimuths of the average */
+  int averaged;   /* 1: time-averaged over the orbit (forward flight or not axisymmetric); 0: exact (hover) */
+  int speed_free; /* 1: the rotor speed is a state ("rotor speed"; governed: also "rotor azimuth lead", the governor's
+                     integral) and the drive torque an input (nu = 10) */
+  int samples;    /* azimuths of the average */
 } ab_coupling_lti;
 ab_status ab_coupling_lti_build(ab_ctx *ctx, ab_coupling_rotor *rotor, const ab_coupling_lti_opts *opts,
                                 ab_coupling_lti **lti);

@@ -109,6 +109,7 @@ struct ab_coupling_rotor {
    * start); sp_Q the drive torque of the last rhs */
   int nz_body, sp_mode, sp_on;
   double Wa, sp_I, sp_Kp, sp_Ki, sp_Qmax, sp_Qff, sp_Q;
+  double sp_Qin;      /* an external shaft torque added to the drive torque (the linear model's input), N m */
   double *zD, *mhubv; /* mhubv (6 n): M~^-1 times the hub-motion shape integrals hubv */
   double *zq;         /* nb x 8 n: the deflection products of root_loads at the state of the last hub-load sum */
   double zaero[AB_COUPLING_MAX_BLADES][6]; /* and the aerodynamic parts of the root loads there */

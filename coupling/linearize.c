@@ -165,7 +165,9 @@ cleanup:
 /* ---- the aeroelastic linear time-invariant model ----------------------------------------------------------------- */
 static const char *const lti_out_names[AB_COUPLING_LTI_NOUT] = {"X", "Y", "Z",      "L",       "M",
                                                                 "N", "Q", "beta_0", "beta_1c", "beta_1s"};
-const char *ab_coupling_lti_input_name(int i) { return i >= 0 && i < AB_COUPLING_LTI_NIN ? in_names[i] : "?"; }
+const char *ab_coupling_lti_input_name(int i) {
+  return i >= 0 && i < AB_COUPLING_LTI_NIN ? in_names[i] : (i == AB_COUPLING_LTI_NIN ? "Q_drive" : "?");
+}
 const char *ab_coupling_lti_output_name(int i) { return i >= 0 && i < AB_COUPLING_LTI_NOUT ? lti_out_names[i] : "?"; }
 
 void ab_coupling_lti_opts_default(ab_coupling_lti_opts *o) {
@@ -231,38 +233,53 @@ ab_status ab_coupling_lti_build(ab_ctx *ctx, ab_coupling_rotor *r, const ab_coup
   ab_coupling_lti_opts o;
   ab_coupling_lti *m = NULL;
   base_point bp;
+  ab_coupling_rev rev;
   double *orbit = NULL, *psis = NULL, *J = NULL, *T = NULL, *Td = NULL, *W = NULL, *X = NULL, *fp = NULL, *fm = NULL;
+  double *y = NULL, *yx = NULL;
   lapack_int *ipiv = NULL;
+  int *keep = NULL;
   AB_CHECK(r && out, AB_E_USAGE, "ab_coupling_lti_build: NULL argument");
-  AB_CHECK(!r->sp_on, AB_E_USAGE, "the linear model is built at a fixed rotor speed: the rotor speed is free");
+  AB_CHECK(!r->sp_on, AB_E_USAGE, "ab_coupling_lti_build: call it with the rotor speed held (it frees it itself)");
   *out = NULL;
   if (opts)
     o = *opts;
   else
     ab_coupling_lti_opts_default(&o);
   base_get(r, &bp);
-  const int ny = r->ny, nq = 2 * r->n * r->nb, ni = r->ni, alg = r->inflow_uniform ? ni : 0;
-  const int nx = ny - alg, nu = AB_COUPLING_LTI_NIN, no = AB_COUPLING_LTI_NOUT;
-  /* columns of J: the ny states then the nu inputs; rows: f (ny), g (no), the algebraic residual (alg) */
-  const int nr = ny + no + alg, nc = ny + nu;
-  /* the periodic orbit, sampled at every step of one period in the fixed frame: 1/Nb revolution for identical blades,
-   * a single azimuth in the hover of an axisymmetric rotor (the multiblade system is constant: exact) */
-  AB_TRY(ab_coupling_rotor_periodic(ctx, r, &o.periodic, &(ab_coupling_rev){0}));
+  /* the periodic orbit at the held speed, sampled at every step of one period in the fixed frame: 1/Nb revolution for
+   * identical blades, a single azimuth in the hover of an axisymmetric rotor (the multiblade system is constant) */
+  AB_TRY(ab_coupling_rotor_periodic(ctx, r, &o.periodic, &rev));
+  const int ny0 = r->ny, nq = 2 * r->n * r->nb, ni = r->ni, alg = r->inflow_uniform ? ni : 0, nzb = r->nz_body;
   const int axisym = ab_coupling_axisym_hover(r);
   const int ns = axisym ? 1 : (!r->blades_differ && r->spr % r->nb == 0 ? r->spr / r->nb : r->spr);
-  AB_ALLOC(orbit, (size_t)ns * (size_t)ny);
+  AB_ALLOC(orbit, (size_t)ns * (size_t)ny0);
   AB_ALLOC(psis, ns);
   for (int j = 0; j < ns; j++) {
     psis[j] = r->psi;
-    ab_coupling_rotor_state_get(r, orbit + (size_t)j * ny);
+    ab_coupling_rotor_state_get(r, orbit + (size_t)j * ny0);
     if (j + 1 < ns) AB_TRY(ab_coupling_rotor_step(ctx, r));
   }
+  /* a free or governed speed: its states join (the drive torque's integrator at the orbit's mean shaft torque) and the
+   * drive torque is an input; a free rotor's azimuth lead is dropped (no force depends on it: a neutral phase) */
+  const int spd = r->sp_mode != AB_INPUT_SPEED_FIXED;
+  if (spd) AB_TRY(ab_coupling_rotor_set_speed_free(ctx, r, 1, rev.cq * r->norm_T * r->R));
+  const int ny = r->ny, lead = spd ? r->zoff + r->nz - 1 : -1;
+  const int nu = AB_COUPLING_LTI_NIN + spd, no = AB_COUPLING_LTI_NOUT;
+  AB_ALLOC(keep, ny);
+  int nx = 0;
+  for (int k = 0; k < ny; k++) {
+    keep[k] = !(alg && k >= nq && k < nq + alg) && !(k == lead && r->sp_mode == AB_INPUT_SPEED_FREE);
+    nx += keep[k];
+  }
+  /* columns of J: the ny states then the nu inputs; rows: f (ny), g (no), the algebraic residual (alg) */
+  const int nr = ny + no + alg, nc = ny + nu;
   AB_ALLOC(m, 1);
   m->nx = nx;
   m->nu = nu;
   m->no = no;
   m->samples = ns;
   m->averaged = !axisym;
+  m->speed_free = spd;
   AB_ALLOC(m->A, (size_t)nx * nx);
   AB_ALLOC(m->B, (size_t)nx * nu);
   AB_ALLOC(m->C, (size_t)no * nx);
@@ -273,32 +290,45 @@ ab_status ab_coupling_lti_build(ab_ctx *ctx, ab_coupling_rotor *r, const ab_coup
   AB_ALLOC(Td, (size_t)ny * ny);
   AB_ALLOC(W, (size_t)ny * (ny + nu));
   AB_ALLOC(X, (size_t)ny * ny);
+  AB_ALLOC(y, ny);
+  AB_ALLOC(yx, ny);
   AB_ALLOC(fp, nr);
   AB_ALLOC(fm, nr);
   AB_ALLOC(ipiv, ny);
-  /* difference steps: fd_step of each state class's scale (modal displacements, rates, inflow, body), input_step of
-   * the tip speed (velocities), of Omega (rates) or in rad (controls) */
+  /* difference steps: fd_step of each state class's scale (modal displacements, rates, inflow, body; the speed states
+   * on 1e-3 rad and 1e-3 Omega), input_step of the tip speed (velocities), of Omega (rates), in rad (controls) or of
+   * the rotor's aerodynamic torque scale rho A (Omega R)^2 R (drive torque) */
   double sq = r->q_floor, sv = r->Omega * r->q_floor, sx = 1e-6, sz = 1e-6;
   for (int j = 0; j < ns; j++) {
-    const double *y = orbit + (size_t)j * ny;
+    const double *yj = orbit + (size_t)j * ny0;
     for (int b = 0; b < r->nb; b++)
       for (int i = 0; i < r->n; i++) {
-        sq = fmax(sq, fabs(y[b * 2 * r->n + i]));
-        sv = fmax(sv, fabs(y[b * 2 * r->n + r->n + i]));
+        sq = fmax(sq, fabs(yj[b * 2 * r->n + i]));
+        sv = fmax(sv, fabs(yj[b * 2 * r->n + r->n + i]));
       }
-    for (int k = nq; k < nq + ni; k++) sx = fmax(sx, fabs(y[k]));
-    for (int k = r->zoff; k < ny; k++) sz = fmax(sz, fabs(y[k]));
+    for (int k = nq; k < nq + ni; k++) sx = fmax(sx, fabs(yj[k]));
+    for (int k = r->zoff; k < ny0; k++) sz = fmax(sz, fabs(yj[k]));
   }
   sv = fmax(sv, r->Omega * sq);
   for (int j = 0; j < ns; j++) {
-    const double *y0 = orbit + (size_t)j * ny;
-    double *y = X; /* the perturbed state (X is free until the multiblade transform) */
+    /* the orbit's state in the layout with the speed states (lead and speed change 0) */
+    const double *yj = orbit + (size_t)j * ny0;
+    memcpy(yx, yj, (size_t)r->zoff * sizeof *yx);
+    for (int k = 0; k < 2; k++) {
+      memcpy(yx + r->zoff + k * r->nz, yj + r->zoff + k * nzb, (size_t)nzb * sizeof *yx);
+      if (spd) yx[r->zoff + k * r->nz + nzb] = 0.0;
+    }
+    const double *y0 = yx;
     for (int c = 0; c < nc; c++) {
       const int in = c - ny;
       double h;
       if (c < ny) {
-        const double s = c < nq ? ((c / r->n) % 2 ? sv : sq) : (c < nq + ni ? sx : sz);
+        const int sp = spd && (c == lead || c == lead + r->nz);
+        const double s =
+            sp ? (c == lead ? 1e-3 : 1e-3 * r->Omega) : (c < nq ? ((c / r->n) % 2 ? sv : sq) : (c < nq + ni ? sx : sz));
         h = o.fd_step * fmax(s, fabs(y0[c]));
+      } else if (in == AB_COUPLING_LTI_NIN) {
+        h = o.input_step * r->norm_T * r->R;
       } else {
         h = o.input_step * (in < 3 ? r->Omega * r->R : (in < 6 ? r->Omega : 1.0));
       }
@@ -307,7 +337,11 @@ ab_status ab_coupling_lti_build(ab_ctx *ctx, ab_coupling_rotor *r, const ab_coup
         const double dd = sgn ? -h : h;
         memcpy(y, y0, (size_t)ny * sizeof *y);
         if (c < ny) y[c] += dd;
-        AB_TRY(lti_eval(ctx, r, &bp, psis[j], y, c < ny ? -1 : in, dd, v, v + ny, alg ? v + ny + no : NULL));
+        if (in == AB_COUPLING_LTI_NIN) r->sp_Qin = dd;
+        st = lti_eval(ctx, r, &bp, psis[j], y, c < ny || in == AB_COUPLING_LTI_NIN ? -1 : in, dd, v, v + ny,
+                      alg ? v + ny + no : NULL);
+        r->sp_Qin = 0.0;
+        AB_TRY(st);
       }
       for (int k = 0; k < nr; k++) J[k + (size_t)c * nr] = (fp[k] - fm[k]) / (2.0 * h);
     }
@@ -318,8 +352,7 @@ ab_status ab_coupling_lti_build(ab_ctx *ctx, ab_coupling_rotor *r, const ab_coup
       AB_CHECK(alg * alg <= 64, AB_E_USAGE, "linear model: %d algebraic inflow states (at most 8)", alg);
       for (int p = 0; p < alg; p++)
         for (int q = 0; q < alg; q++) Ra[p + q * alg] = J[(ny + no + p) + (size_t)(a0 + q) * nr];
-      /* Xa (alg x nc) = -R_a^-1 R (rows of the residual) */
-      double *Xa = W;
+      double *Xa = W; /* alg x nc: -R_a^-1 R (the residual's rows) */
       for (int c = 0; c < nc; c++)
         for (int p = 0; p < alg; p++) Xa[p + (size_t)c * alg] = -J[(ny + no + p) + (size_t)c * nr];
       AB_CHECK(LAPACKE_dgesv(LAPACK_COL_MAJOR, alg, nc, Ra, alg, ipiv, Xa, alg) == 0, AB_E_NUMERIC,
@@ -334,58 +367,43 @@ ab_status ab_coupling_lti_build(ab_ctx *ctx, ab_coupling_rotor *r, const ab_coup
         }
       }
     }
-    /* multiblade coordinates: A_m = T^-1 (A T - Td), B_m = T^-1 B, C_m = C T (the algebraic rows and columns out) */
+    /* multiblade coordinates over the kept states: A_m = T^-1 (A T - Td), B_m = T^-1 B, C_m = C T */
     ab_coupling_mbc_matrices(r, psis[j], T, Td);
-    double *AT = W; /* ny x (ny + nu): [A T - Td, B] over the kept states */
-    int kr = 0;
-    for (int k = 0; k < ny; k++) {
-      if (alg && k >= nq && k < nq + alg) continue;
-      int kc = 0;
-      for (int c = 0; c < ny; c++) {
-        if (alg && c >= nq && c < nq + alg) continue;
+    double *AT = W, *Tk = X; /* [A T - Td, B] (nx x (nx + nu)); T over the kept states */
+    for (int k = 0, kr = 0; k < ny; k++) {
+      if (!keep[k]) continue;
+      for (int c = 0, kc = 0; c < ny; c++) {
+        if (!keep[c]) continue;
         double s = -Td[k + (size_t)c * ny];
         for (int l = 0; l < ny; l++)
-          if (!(alg && l >= nq && l < nq + alg)) s += J[k + (size_t)l * nr] * T[l + (size_t)c * ny];
+          if (keep[l]) s += J[k + (size_t)l * nr] * T[l + (size_t)c * ny];
         AT[kr + (size_t)kc * nx] = s;
+        Tk[kr + (size_t)kc * nx] = T[k + (size_t)c * ny];
         kc++;
       }
       for (int i = 0; i < nu; i++) AT[kr + (size_t)(nx + i) * nx] = J[k + (size_t)(ny + i) * nr];
       kr++;
     }
-    /* Tk: T over the kept states, factorised; solve for [A_m, B_m] */
-    double *Tk = X;
-    kr = 0;
-    for (int k = 0; k < ny; k++) {
-      if (alg && k >= nq && k < nq + alg) continue;
-      int kc = 0;
-      for (int c = 0; c < ny; c++) {
-        if (alg && c >= nq && c < nq + alg) continue;
-        Tk[kr + (size_t)kc * nx] = T[k + (size_t)c * ny];
-        kc++;
-      }
-      kr++;
-    }
     AB_CHECK(LAPACKE_dgesv(LAPACK_COL_MAJOR, nx, nx + nu, Tk, nx, ipiv, AT, nx) == 0, AB_E_NUMERIC,
              "linear model: singular multiblade transform at psi = %g deg", psis[j] / AB_DEG);
-    for (int c = 0; c < nx; c++)
-      for (int k = 0; k < nx; k++) m->A[k + (size_t)c * nx] += AT[k + (size_t)c * nx] / ns;
-    for (int i = 0; i < nu; i++)
-      for (int k = 0; k < nx; k++) m->B[k + (size_t)i * nx] += AT[k + (size_t)(nx + i) * nx] / ns;
-    /* outputs: C_m = C T, D */
+    for (size_t k = 0; k < (size_t)nx * nx; k++) m->A[k] += AT[k] / ns;
+    for (size_t k = 0; k < (size_t)nx * nu; k++) m->B[k] += AT[(size_t)nx * nx + k] / ns;
     for (int k = 0; k < no; k++) {
-      int kc = 0;
-      for (int c = 0; c < ny; c++) {
-        if (alg && c >= nq && c < nq + alg) continue;
+      for (int c = 0, kc = 0; c < ny; c++) {
+        if (!keep[c]) continue;
         double s = 0.0;
         for (int l = 0; l < ny; l++)
-          if (!(alg && l >= nq && l < nq + alg)) s += J[(ny + k) + (size_t)l * nr] * T[l + (size_t)c * ny];
+          if (keep[l]) s += J[(ny + k) + (size_t)l * nr] * T[l + (size_t)c * ny];
         m->C[k + (size_t)kc * no] += s / ns;
         kc++;
       }
       for (int i = 0; i < nu; i++) m->D[k + (size_t)i * no] += J[(ny + k) + (size_t)(ny + i) * nr] / ns;
     }
+    /* the outputs at the operating point: the orbit's average */
+    AB_TRY(lti_eval(ctx, r, &bp, psis[j], y0, -1, 0.0, fp, fp + ny, alg ? fp + ny + no : NULL));
+    for (int k = 0; k < no; k++) m->y0[k] += fp[ny + k] / ns;
   }
-  /* names: per multiblade group and kept mode its displacement and rate, the inflow states, the body dofs */
+  /* names: per multiblade group and kept mode its displacement and rate, the inflow states, the body dofs, the speed */
   {
     int k = 0;
     for (int g = 0; g < r->nb; g++) {
@@ -407,14 +425,14 @@ ab_status ab_coupling_lti_build(ab_ctx *ctx, ab_coupling_rotor *r, const ab_coup
     if (!alg)
       for (int i = 0; i < ni; i++) snprintf(m->state_names[k++], sizeof m->state_names[0], "inflow %d", i + 1);
     for (int d = 0; d < 2; d++)
-      for (int z = 0; z < r->nz; z++)
-        snprintf(m->state_names[k++], sizeof m->state_names[0], "body %s%s", ab_input_body_dof_name(r->zdof[z]),
-                 d ? " rate" : "");
-  }
-  /* the outputs at the operating point: the orbit's averages */
-  for (int j = 0; j < ns; j++) {
-    AB_TRY(lti_eval(ctx, r, &bp, psis[j], orbit + (size_t)j * ny, -1, 0.0, fp, fp + ny, alg ? fp + ny + no : NULL));
-    for (int k = 0; k < no; k++) m->y0[k] += fp[ny + k] / ns;
+      for (int z = 0; z < r->nz; z++) {
+        if (!keep[r->zoff + d * r->nz + z]) continue;
+        if (r->zdof[z] == AB_COUPLING_DOF_SPEED)
+          snprintf(m->state_names[k++], sizeof m->state_names[0], "%s", d ? "rotor speed" : "rotor azimuth lead");
+        else
+          snprintf(m->state_names[k++], sizeof m->state_names[0], "body %s%s", ab_input_body_dof_name(r->zdof[z]),
+                   d ? " rate" : "");
+      }
   }
   m->omega = r->Omega;
   m->mu = r->mu;
@@ -422,6 +440,10 @@ ab_status ab_coupling_lti_build(ab_ctx *ctx, ab_coupling_rotor *r, const ab_coup
   *out = m;
   m = NULL;
 cleanup:
+  if (r) {
+    r->sp_Qin = 0.0;
+    (void)ab_coupling_rotor_set_speed_free(ctx, r, 0, 0.0);
+  }
   if (r && orbit) {
     restore(ctx, r, &bp, orbit);
     r->psi = psis[0];
@@ -434,8 +456,11 @@ cleanup:
   ab_free(Td);
   ab_free(W);
   ab_free(X);
+  ab_free(y);
+  ab_free(yx);
   ab_free(fp);
   ab_free(fm);
   ab_free(ipiv);
+  ab_free(keep);
   return st;
 }

@@ -1131,7 +1131,7 @@ static ab_status body_solve(ab_ctx *ctx, ab_coupling_rotor *r, double psi, const
     A[k + MZ * k] += r->zM[k];
   }
   for (int k = 0; k < nz; k++)
-    rhs[k] = r->zdof[k] == AB_COUPLING_DOF_SPEED ? Q0[k] + (r->sp_Q = drive_torque(r, z[k], zd[k]))
+    rhs[k] = r->zdof[k] == AB_COUPLING_DOF_SPEED ? Q0[k] + (r->sp_Q = drive_torque(r, z[k], zd[k]) + r->sp_Qin)
                                                  : Q0[k] - r->zK[k] * z[k] - r->zC[k] * zd[k];
   AB_CHECK(LAPACKE_dgesv(LAPACK_COL_MAJOR, nz, 1, A, MZ, ipiv, rhs, MZ) == 0, AB_E_NUMERIC,
            "the rotor-body mass matrix is singular at psi = %g deg", psi / AB_DEG);

@@ -357,7 +357,7 @@ static cJSON *json_cm(const double *v, int m, int n) {
 
 int ab_exp_lti_json(cJSON *obj, const ab_coupling_lti *L, const char *prefix, const char *model_path) {
   char key[64];
-  const char *in[AB_COUPLING_LTI_NIN], *out[AB_COUPLING_LTI_NOUT];
+  const char *in[AB_COUPLING_LTI_NIN_MAX], *out[AB_COUPLING_LTI_NOUT];
   const char *states[512];
   if (L->nx > 512) return 0;
   for (int i = 0; i < L->nu; i++) in[i] = ab_coupling_lti_input_name(i);

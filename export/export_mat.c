@@ -521,7 +521,7 @@ static matvar_t *mat_cm(const char *name, const double *v, int m, int n) {
 int ab_exp_lti_mat(ab_ctx *ctx, void *matp, const ab_coupling_lti *L, const char *prefix, const char *model_path) {
   mat_t *mat = (mat_t *)matp;
   char key[64];
-  char *in[AB_COUPLING_LTI_NIN], *out[AB_COUPLING_LTI_NOUT],
+  char *in[AB_COUPLING_LTI_NIN_MAX], *out[AB_COUPLING_LTI_NOUT],
       **states = ab_calloc(ctx, (size_t)L->nx + 1, sizeof *states);
   if (!states) return 0;
   for (int i = 0; i < L->nu; i++) in[i] = (char *)ab_coupling_lti_input_name(i);

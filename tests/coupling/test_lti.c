@@ -202,6 +202,73 @@ static void forward(ab_ctx *ctx, const ab_input_model *model, const ab_coupling_
   ab_ctx_clear(ctx);
 }
 
+/* governed rotor speed: the speed joins the states and the drive torque the inputs; the governor's integral action
+ * brings the speed back, so the steady gains by the controls are the fixed-speed derivatives' (1 %), and a collective
+ * step of the governed loop matches the LTI's (5 %) */
+static void governed(ab_ctx *ctx, ab_input_model *model, const ab_coupling_blade *bl) {
+  ab_coupling_rotor *rot = NULL;
+  ab_coupling_lti *L = NULL;
+  ab_coupling_derivs dv;
+  model->rotor.speed_dof = AB_INPUT_SPEED_GOVERNED;
+  model->rotor.inertia = 2000.0;
+  model->rotor.gov_gain = 2.0e4;
+  model->rotor.gov_integral = 1.0e4;
+  model->rotor.gov_torque_max = 1.0e6;
+  ab_status st = make_rotor(ctx, model, bl, 0.0, &rot);
+  if (st == AB_OK) st = ab_coupling_lti_build(ctx, rot, NULL, &L);
+  if (st == AB_OK) st = ab_coupling_derivatives(ctx, rot, NULL, &dv);
+  AB_TEST_CHECK(st == AB_OK, "governed LTI: %s", ab_test_first_error(ctx));
+  if (st == AB_OK) {
+    int has_speed = 0, has_lead = 0;
+    for (int k = 0; k < L->nx; k++) {
+      has_speed |= strcmp(L->state_names[k], "rotor speed") == 0;
+      has_lead |= strcmp(L->state_names[k], "rotor azimuth lead") == 0;
+    }
+    AB_TEST_CHECK(
+        L->speed_free && L->nu == 10 && has_speed && has_lead && strcmp(ab_coupling_lti_input_name(9), "Q_drive") == 0,
+        "the speed states and the drive-torque input (%d states, %d inputs)", L->nx, L->nu);
+    double G[AB_COUPLING_LTI_NOUT * AB_COUPLING_LTI_NIN_MAX];
+    AB_TEST_CHECK(steady_gain(L, G), "governed steady gain");
+    printf("governed: Z_theta0 %.1f (fixed speed %.1f), Q_theta0 %.1f (%.1f), Z_Qdrive %.3g N per N m\n", G[2 + 6 * 10],
+           dv.d[2][6], G[6 + 6 * 10], dv.d[6][6], G[2 + 9 * 10]);
+    AB_TEST_REL(G[2 + 6 * 10], dv.d[2][6], 0.01, "governed: steady thrust per collective = fixed-speed derivative");
+    AB_TEST_REL(G[6 + 6 * 10], dv.d[6][6], 0.01, "governed: steady torque per collective = fixed-speed derivative");
+    /* the governed loop's collective step */
+    const double du = 0.2 * AB_DEG;
+    const int spr = ab_coupling_rotor_steps_per_rev(rot), revs = 8, nt = revs * spr, no = L->no;
+    const double dt = ab_coupling_rotor_dpsi(rot) / ab_coupling_rotor_omega(rot);
+    static double lin[8 * 360 * AB_COUPLING_LTI_NOUT], non[8 * 360];
+    AB_TEST_CHECK(nt <= 8 * 360 && lti_step(L, 6, du, dt, nt, lin), "governed LTI step response");
+    st = ab_coupling_rotor_set_speed_free(ctx, rot, 1, L->y0[6]);
+    ab_coupling_controls c;
+    ab_coupling_rotor_get_controls(rot, &c);
+    c.collective += du;
+    ab_coupling_rotor_set_controls(rot, &c);
+    ab_coupling_output o;
+    for (int t = 0; t < nt && st == AB_OK; t++) {
+      st = ab_coupling_rotor_step(ctx, rot);
+      if (st == AB_OK) st = ab_coupling_rotor_get(ctx, rot, &o);
+      non[t] = o.hub_fixed[2] - L->y0[2];
+    }
+    AB_TEST_CHECK(st == AB_OK, "governed loop step: %s", ab_test_first_error(ctx));
+    double pl = 0.0, pn = 0.0;
+    for (int t = 0; t < nt; t++) {
+      if (fabs(lin[(size_t)t * no + 2]) > fabs(pl)) pl = lin[(size_t)t * no + 2];
+      if (fabs(non[t]) > fabs(pn)) pn = non[t];
+    }
+    printf(
+        "governed collective step: thrust peak LTI %.2f, loop %.2f N; after %d revolutions %.2f, %.2f N; speed %.5f "
+        "rad/s\n",
+        pl, pn, revs, lin[(size_t)(nt - 1) * no + 2], non[nt - 1], o.omega);
+    AB_TEST_REL(pl, pn, 0.05, "governed step peak, LTI vs the loop (5 %)");
+    AB_TEST_REL(lin[(size_t)(nt - 1) * no + 2], non[nt - 1], 0.05, "governed step after 8 revolutions (5 %)");
+  }
+  model->rotor.speed_dof = AB_INPUT_SPEED_FIXED;
+  ab_coupling_lti_destroy(&L);
+  ab_coupling_rotor_destroy(&rot);
+  ab_ctx_clear(ctx);
+}
+
 int main(void) {
   ab_ctx *ctx = NULL;
   ab_input_model *model = NULL;
@@ -213,6 +280,7 @@ int main(void) {
   if (st == AB_OK) {
     hover(ctx, model, bl);
     forward(ctx, model, bl);
+    governed(ctx, model, bl);
   }
   ab_coupling_blade_destroy(&bl);
   ab_input_model_destroy(&model);
