@@ -180,7 +180,7 @@ int main(int argc, char **argv) {
     /* the rotor speed as a degree of freedom (governed, the GHM's drive-train inertia assumed 2000 kg m^2): its step
      * against the fixed-speed step, with the default integrator (ETD-AB4; ETDRK4 with the speed free) and with
      * ETDRK4 for both (the speed dof's own cost) */
-    ab_coupling_runtime *rg = NULL, *r4 = NULL;
+    ab_coupling_runtime *rg = NULL, *r4 = NULL, *re = NULL;
     model->rotor.speed_dof = AB_INPUT_SPEED_GOVERNED;
     model->rotor.inertia = 2000.0;
     model->rotor.gov_gain = 2.0e4;
@@ -190,6 +190,12 @@ int main(int argc, char **argv) {
     ab_coupling_runtime_opts_default(&ro);
     if (ab_coupling_export_write(ctx, model, &eo, path, NULL) != AB_OK || ab_coupling_runtime_load(ctx, path, &ro, &rg))
       goto done;
+    /* the same with ETD-AB4 asked for (stable when the drive train's inertia is not small against the blades') */
+    ro.integrator = AB_COUPLING_ETD;
+    if (ab_coupling_runtime_load(ctx, path, &ro, &re) != AB_OK) {
+      ab_coupling_runtime_destroy(&rg);
+      goto done;
+    }
     ro.integrator = AB_COUPLING_ETDRK4;
     model->rotor.speed_dof = AB_INPUT_SPEED_FIXED;
     if (ab_coupling_export_write(ctx, model, &eo, path, NULL) != AB_OK ||
@@ -197,14 +203,15 @@ int main(int argc, char **argv) {
       ab_coupling_runtime_destroy(&rg);
       goto done;
     }
-    double t[3] = {INFINITY, INFINITY, INFINITY};
-    ab_coupling_runtime *rr[3] = {rt[0], r4, rg};
-    for (int k = 0; k < 3; k++)
+    double t[4] = {INFINITY, INFINITY, INFINITY, INFINITY};
+    ab_coupling_runtime *rr[4] = {rt[0], r4, rg, re};
+    for (int k = 0; k < 4; k++)
       for (int rep = 0; rep < 5; rep++) {
         double cpu, wall, cpu2;
         if (!run_case(ctx, rr[k], C_CONST, steps, &cpu, &wall, &cpu2, &sink)) {
           ab_coupling_runtime_destroy(&rg);
           ab_coupling_runtime_destroy(&r4);
+          ab_coupling_runtime_destroy(&re);
           goto done;
         }
         t[k] = fmin(t[k], cpu);
@@ -215,8 +222,16 @@ int main(int argc, char **argv) {
         ab_coupling_integrator_name(ab_coupling_rotor_integrator(ab_coupling_runtime_rotor(rg))), 1e6 * t[2],
         1e6 * t[0], ab_coupling_integrator_name(ab_coupling_rotor_integrator(ab_coupling_runtime_rotor(rt[0]))),
         1e6 * t[1], t[2] / t[0], t[2] / t[1], t[2] <= 1.1 * t[0] ? "met" : "NOT met");
+    ab_coupling_output go;
+    const int ok_e = ab_coupling_runtime_get(ctx, re, &go) == AB_OK && isfinite(go.omega);
+    printf(
+        "  rotor speed governed with etd asked for: %.2f us per step, %.2f x the fixed-speed step (%s; speed %.4f "
+        "rad/s "
+        "after the runs)\n",
+        1e6 * t[3], t[3] / t[0], t[3] <= 1.1 * t[0] ? "within 10 %" : "NOT within 10 %", ok_e ? go.omega : NAN);
     ab_coupling_runtime_destroy(&rg);
     ab_coupling_runtime_destroy(&r4);
+    ab_coupling_runtime_destroy(&re);
   }
   rc = 0;
 done:
