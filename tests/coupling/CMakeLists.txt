@@ -19,6 +19,9 @@ ab_test(test_lti SOURCES test_lti.c LIBS ab_coupling ab_modal ab_beam ab_fem ab_
 ab_test(test_derivatives SOURCES test_derivatives.c LIBS ab_coupling ab_modal ab_beam ab_fem ab_aero ab_input ab_core)
 ab_test(test_ground_resonance SOURCES test_ground_resonance.c LIBS ab_coupling ab_modal ab_beam ab_fem ab_aero ab_input ab_core)
 find_program(AB_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+# seed 000's trend: the regressing-lag damping settles as Peters-He harmonics are added (zero collective)
+add_test(NAME test_inflow_trend COMMAND ${AB_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_inflow_trend.py
+         --cli $<TARGET_FILE:aeroblade> --examples ${PROJECT_SOURCE_DIR}/examples --work ${CMAKE_CURRENT_BINARY_DIR}/inflow_trend)
 # the flight-model commands end to end: linearize -o, export --linear, simulate with a free rotor speed
 add_test(NAME test_flightmodel_cli COMMAND ${AB_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_flightmodel_cli.py
          --cli $<TARGET_FILE:aeroblade> --examples ${PROJECT_SOURCE_DIR}/examples --work ${CMAKE_CURRENT_BINARY_DIR}/flightmodel_cli)
