@@ -59,6 +59,27 @@ int main(void) {
                   lv);
     AB_TEST_CHECK(dv.d[6][6] > 0.0 && dv.n_states == ab_coupling_rotor_n_state(rot),
                   "the torque grows with collective (%.4g N m/rad); %d states", dv.d[6][6], dv.n_states);
+    /* the central differences converged in their step: every derivative above 1e-4 of its output's largest with a
+     * 4 x larger and a 4 x smaller step within 2 % (issue 14: derivatives vs central differences of the loop's
+     * one-revolution averages within 2 %) */
+    ab_coupling_deriv_opts dop;
+    ab_coupling_derivs dl, ds;
+    ab_coupling_deriv_opts_default(&dop);
+    dop.rel_step = 4e-3;
+    st = ab_coupling_derivatives(ctx, rot, &dop, &dl);
+    dop.rel_step = 2.5e-4;
+    if (st == AB_OK) st = ab_coupling_derivatives(ctx, rot, &dop, &ds);
+    AB_TEST_CHECK(st == AB_OK, "derivatives at steps 4e-3 and 2.5e-4 (%s)", ab_status_name(st));
+    double worst = 0.0;
+    for (int k = 0; st == AB_OK && k < AB_COUPLING_DERIV_NOUT; k++) {
+      double mx = 0.0;
+      for (int i = 0; i < AB_COUPLING_DERIV_NIN; i++) mx = fmax(mx, fabs(dv.d[k][i]));
+      for (int i = 0; i < AB_COUPLING_DERIV_NIN; i++)
+        if (fabs(dv.d[k][i]) >= 1e-4 * mx)
+          worst = fmax(worst, fmax(fabs(dl.d[k][i] / dv.d[k][i] - 1.0), fabs(ds.d[k][i] / dv.d[k][i] - 1.0)));
+    }
+    printf("derivatives with 4 x larger and smaller steps: largest change %.3g %%\n", 100.0 * worst);
+    AB_TEST_CHECK(st == AB_OK && worst <= 0.02, "converged in the step: %.3g %% <= 2 %%", 100.0 * worst);
   }
   ab_coupling_rotor_destroy(&rot);
   ab_modal_reduced_destroy(&red);
