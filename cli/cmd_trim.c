@@ -102,6 +102,13 @@ static int trim_autorotation(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c
     ab_cli_json_trim_state(j, &tr);
     cJSON_AddNumberToObject(j, "torque", ar.torque);
     cJSON_AddNumberToObject(j, "dQ_dOmega", ar.dQ_dOmega);
+    {
+      /* revolution means of the hub loads, fixed hub frame (X aft, Y starboard, Z up), about the rotor centre */
+      static const char *names[6] = {"X", "Y", "Z", "L", "M", "N"};
+      cJSON *hub = cJSON_CreateObject();
+      for (int d = 0; d < 6; d++) cJSON_AddNumberToObject(hub, names[d], ar.rev.hub_mean[d]);
+      cJSON_AddItemToObject(j, "hub_loads", hub);
+    }
     ab_cli_json_print_model(c, path, model, j);
   } else {
     printf("trim --autorotation %s: collective %.4f deg, airspeed %g m/s at disk angle %g deg (flow up)\n", path, coll,
@@ -112,6 +119,9 @@ static int trim_autorotation(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c
         ar.omega, ar.omega * 60.0 / (2.0 * AB_PI), ar.mu, ar.lambda_free, ar.torque, ar.dQ_dOmega, ar.iterations);
     printf("CT %.6f  CQ %.3e  beta_0 %.4f  beta_1c %.5f  beta_1s %.5f deg\n", ar.rev.ct, ar.rev.cq,
            ar.rev.beta0 / AB_DEG, ar.rev.beta1c / AB_DEG, ar.rev.beta1s / AB_DEG);
+    printf("hub forces X %.6g  Y %.6g  Z %.6g N, moments L %.6g  M %.6g  N %.6g N m (hub frame: X aft, Z up)\n",
+           ar.rev.hub_mean[0], ar.rev.hub_mean[1], ar.rev.hub_mean[2], ar.rev.hub_mean[3], ar.rev.hub_mean[4],
+           ar.rev.hub_mean[5]);
   }
 cleanup:
   ab_coupling_rotor_destroy(&rot);

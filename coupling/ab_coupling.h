@@ -436,8 +436,10 @@ ab_status ab_coupling_derivatives(ab_ctx *ctx, ab_coupling_rotor *rotor, const a
 /* ---- autorotation (coupling/autorotation.c) ----------------------------------------------------------------------
  * The rotor speed at which the mean aerodynamic shaft torque of the periodic state vanishes, at the rotor's controls,
  * airspeed V [m/s] and disk angle of attack alpha [rad] (positive: flow up through the disk; pi/2: vertical descent at
- * V): mu = V cos(alpha) / (Omega R), lambda = -V sin(alpha) / (Omega R). Secant iteration on Q(Omega) inside the
- * bracket it finds; the rotor is left at the solution. */
+ * V): mu = V cos(alpha) / (Omega R), lambda = -V sin(alpha) / (Omega R). The stable zero (Q rising through it): secant
+ * steps inside the bracket found so far, bisection when a step leaves it; speeds whose periodic state diverges count as
+ * too slow. AB_E_NO_CONVERGENCE when the torque stays positive at every speed (no autorotation) or after max_iter
+ * steps. The rotor is left at the solution. */
 typedef struct ab_coupling_autorot_opts {
   double tol;                         /* relative change of Omega (default 1e-7) */
   int max_iter;                       /* default 40 */

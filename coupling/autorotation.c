@@ -33,6 +33,26 @@ cleanup:
   return st;
 }
 
+/* torque_at without recording an error: *ok = 0 when the periodic state at om diverges or is not found (the rotor is
+ * then restarted from rest); other failures are returned. */
+static ab_status trial(ab_coupling_rotor *r, double V, double alpha, double om, const ab_coupling_periodic_opts *po,
+                       ab_coupling_rev *rev, double *Q, int *ok) {
+  const ab_status st = torque_at(NULL, r, V, alpha, om, po, rev, Q);
+  *ok = st == AB_OK;
+  if (st == AB_E_DIVERGED || st == AB_E_NO_CONVERGENCE) return ab_coupling_rotor_init(NULL, r, 0.0, 1);
+  return st;
+}
+
+/* Sort a trial speed into the search's bounds (ab_coupling_autorotation). */
+static void classify(double w, double q, int ok, double *lo, double *hi, double *floor_w) {
+  if (!ok)
+    *floor_w = fmax(*floor_w, w);
+  else if (q < 0.0)
+    *lo = fmax(*lo, w);
+  else if (q > 0.0 && w > fmax(*lo, *floor_w))
+    *hi = fmin(*hi, w);
+}
+
 ab_status ab_coupling_autorotation(ab_ctx *ctx, ab_coupling_rotor *r, double V, double alpha,
                                    const ab_coupling_autorot_opts *opts, ab_coupling_autorot_result *out) {
   ab_status st = AB_OK;
@@ -46,25 +66,52 @@ ab_status ab_coupling_autorotation(ab_ctx *ctx, ab_coupling_rotor *r, double V, 
     ab_coupling_autorot_opts_default(&o);
   o.periodic.reuse_jacobian = 0;
   memset(out, 0, sizeof *out);
-  /* secant on Q(Omega) from the rotor's speed and 5 % above it, kept inside a bracket once one is found (the torque
-   * grows with the rotor speed: below autorotation the air drives the rotor, Q < 0) */
-  double w0 = r->Omega, w1 = 1.05 * r->Omega, q0, q1, lo = 0.0, hi = INFINITY;
-  AB_TRY(torque_at(ctx, r, V, alpha, w0, &o.periodic, &out->rev, &q0));
-  AB_TRY(torque_at(ctx, r, V, alpha, w1, &o.periodic, &out->rev, &q1));
-  int it = 0;
-  for (; it < o.max_iter; it++) {
-    if (q0 < 0.0) lo = fmax(lo, w0);
-    if (q0 > 0.0) hi = fmin(hi, w0);
-    if (q1 < 0.0) lo = fmax(lo, w1);
-    if (q1 > 0.0) hi = fmin(hi, w1);
-    double w2 = q1 != q0 ? w1 - q1 * (w1 - w0) / (q1 - q0) : 1.1 * w1;
-    if (!(w2 > lo && w2 < hi)) w2 = isfinite(hi) ? 0.5 * (lo + hi) : 2.0 * fmax(w1, w0);
-    if (!(w2 > 0.0)) w2 = 0.5 * fmin(w0, w1);
-    w0 = w1, q0 = q1, w1 = w2;
-    AB_TRY(torque_at(ctx, r, V, alpha, w1, &o.periodic, &out->rev, &q1));
-    if (fabs(w1 - w0) <= o.tol * w1) break;
+  /* The stable autorotation is a zero of Q(Omega) through which Q rises (below it the air drives the rotor, Q < 0).
+   * At high mu Q(Omega) may also fall through zero at a lower speed (an unstable equilibrium: Q > 0 and falling below
+   * it), and a speed far too low may have no periodic state (flapping diverges). Search: lo = the highest speed seen
+   * with Q < 0, hi = the lowest speed above the floor with Q > 0, the floor = the highest speed known to be on the
+   * low-speed side (diverged, or Q > 0 and falling); secant steps when the secant slope is positive and the step stays
+   * inside (max(lo, floor), hi) and within a factor 1.5 of the last speed, else bisection of a finite bracket, else 1.5
+   * times up from its low end (or down from hi). Converged when the step is below tol with a positive secant slope. */
+  double w0 = r->Omega, w1 = 1.05 * r->Omega, q0 = NAN, q1 = NAN, lo = 0.0, hi = INFINITY, floor_w = 0.0;
+  int ok0 = 0, ok1 = 0, it = 0, done = 0;
+  AB_TRY(trial(r, V, alpha, w0, &o.periodic, &out->rev, &q0, &ok0));
+  classify(w0, q0, ok0, &lo, &hi, &floor_w);
+  for (; it < o.max_iter && !done; it++) {
+    AB_TRY(trial(r, V, alpha, w1, &o.periodic, &out->rev, &q1, &ok1));
+    classify(w1, q1, ok1, &lo, &hi, &floor_w);
+    const double slope = ok0 && ok1 ? (q1 - q0) / (w1 - w0) : NAN;
+    /* torque at the solution's level of CQ (1e-9, against 1e-4 for a rotor's profile torque): zero to the loop's
+     * accuracy, too small for its sign or slope to tell the side */
+    const double q_tiny = 1e-9 * r->norm_T * r->R;
+    if (ok1 && fabs(q1) <= q_tiny) {
+      done = 1;
+      break;
+    }
+    if (q0 > q_tiny && q1 > q_tiny && slope < 0.0) floor_w = fmax(floor_w, fmax(w0, w1));
+    const double a = fmax(lo, floor_w);
+    if (!(hi > a)) hi = INFINITY; /* that speed with Q > 0 was on the low-speed side */
+    done = lo > 0.0 && slope > 0.0 && fabs(w1 - w0) <= o.tol * w1;
+    if (done) break;
+    /* no speed with Q < 0 and the low-speed side closing on the lowest Q > 0: Q has a positive minimum */
+    if (lo == 0.0 && isfinite(hi) && hi - floor_w <= o.tol * hi) break;
+    double w2 = slope > 0.0 ? w1 - q1 / slope : NAN;
+    if (!(w2 > a && w2 < hi && w2 < 1.5 * w1 && w2 > w1 / 1.5)) {
+      if (isfinite(hi) && a > 0.0)
+        w2 = 0.5 * (a + hi);
+      else if (isfinite(hi))
+        w2 = hi / 1.5;
+      else
+        w2 = 1.5 * fmax(a, w1);
+    }
+    w0 = w1, q0 = q1, ok0 = ok1, w1 = w2;
   }
-  AB_CHECK(it < o.max_iter, AB_E_NO_CONVERGENCE,
+  AB_CHECK(done || lo > 0.0, AB_E_NO_CONVERGENCE,
+           "autorotation: the shaft torque stays positive (the rotor absorbs power at every speed tried, least %g N m "
+           "at %g rad/s; airspeed %g m/s, disk angle %g deg): this collective does not autorotate at this flight "
+           "condition",
+           isfinite(hi) ? q1 : NAN, w1, V, alpha / AB_DEG);
+  AB_CHECK(done, AB_E_NO_CONVERGENCE,
            "autorotation: no rotor speed with zero shaft torque after %d iterations (airspeed %g m/s, disk angle %g "
            "deg; last %g rad/s, torque %g N m): the collective may not autorotate at this flight condition",
            o.max_iter, V, alpha / AB_DEG, w1, q1);
