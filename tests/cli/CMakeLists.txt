@@ -15,3 +15,7 @@ add_test(NAME cli_examples COMMAND ${AB_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/tes
          --work ${CMAKE_CURRENT_BINARY_DIR}/examples)
 # without NumPy/SciPy the example check skips (exit 77) instead of passing
 set_tests_properties(cli_examples PROPERTIES SKIP_RETURN_CODE 77)
+# the PCA-2 autogiro rotor (examples/pca2.yaml) in free autorotation against NACA TR 515's tunnel tables
+add_test(NAME cli_pca2 COMMAND ${AB_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_pca2.py
+         --cli $<TARGET_FILE:aeroblade> --model ${AB_EXAMPLES_DIR}/pca2.yaml --reference ${AB_REFERENCE_DIR}
+         --work ${CMAKE_CURRENT_BINARY_DIR}/pca2)
