@@ -34,6 +34,9 @@
 #   (lift slope 6.0 per rad, drag 0.008 rising to 0.011 at 6 deg) the rotor turns faster: mu 8-13 % below TR 515's on
 #   average over 0.15 <= mu <= 0.45, against 1-5 % with this table. Reynolds-number effects (TR 515's rotor turns relatively slower at 98 rpm than at 148 rpm, at
 #   the same disk angle) and the faired protuberances' drag are not modelled.
+# - Discretisation: 30 aero stations (centres of equal strips) cross the cut-out, the pitch step at 0.394 R and the
+#   tip-loss edge at B R as steps, so the rotor speed moves by up to 0.7 % between 20 and 80 stations (no trend);
+#   4 modes (1L, 1F, 2F, 2L): 2 modes move it by 1-3 %, 6 by 0.05 %.
 # - Tip loss: B = 0.959 (TR 487: half the tip chord carries no lift). Inflow: uniform momentum (Glauert), as TR 487.
 # - Density: not given by TR 515; ISA sea level 1.225 kg/m^3 (the tunnel is at Langley Field, near sea level).
 # - Hub drag: not modelled (no hub, fairing or mounting); TR 515's CD presumably includes some of it, and the
@@ -77,4 +80,4 @@ operating:
   sound_speed: 340.3
   collective: 1.9
 simulation:
-  dpsi: 2.0
+  dpsi: 3.0 # 120 steps a revolution (a multiple of 4: quarter-revolution shooting); 2 deg: the same rotor speeds to 1e-5
