@@ -72,14 +72,17 @@ ab_status ab_coupling_autorotation(ab_ctx *ctx, ab_coupling_rotor *r, double V, 
    * with Q < 0, hi = the lowest speed above the floor with Q > 0, the floor = the highest speed known to be on the
    * low-speed side (diverged, or Q > 0 and falling); secant steps when the secant slope is positive and the step stays
    * inside (max(lo, floor), hi) and within a factor 1.5 of the last speed, else bisection of a finite bracket, else 1.5
-   * times up from its low end (or down from hi). Converged when the step is below tol with a positive secant slope. */
+   * times up from its low end (or down from hi). Converged when the step is below tol with a positive secant slope and
+   * a speed with Q < 0 seen, or when |CQ| <= 1e-9. */
   double w0 = r->Omega, w1 = 1.05 * r->Omega, q0 = NAN, q1 = NAN, lo = 0.0, hi = INFINITY, floor_w = 0.0;
+  double q_min = INFINITY, w_min = NAN; /* the least torque found, for the message when there is no autorotation */
   int ok0 = 0, ok1 = 0, it = 0, done = 0;
   AB_TRY(trial(r, V, alpha, w0, &o.periodic, &out->rev, &q0, &ok0));
   classify(w0, q0, ok0, &lo, &hi, &floor_w);
   for (; it < o.max_iter && !done; it++) {
     AB_TRY(trial(r, V, alpha, w1, &o.periodic, &out->rev, &q1, &ok1));
     classify(w1, q1, ok1, &lo, &hi, &floor_w);
+    if (ok1 && q1 < q_min) q_min = q1, w_min = w1;
     const double slope = ok0 && ok1 ? (q1 - q0) / (w1 - w0) : NAN;
     /* torque at the solution's level of CQ (1e-9, against 1e-4 for a rotor's profile torque): zero to the loop's
      * accuracy, too small for its sign or slope to tell the side */
@@ -110,7 +113,7 @@ ab_status ab_coupling_autorotation(ab_ctx *ctx, ab_coupling_rotor *r, double V, 
            "autorotation: the shaft torque stays positive (the rotor absorbs power at every speed tried, least %g N m "
            "at %g rad/s; airspeed %g m/s, disk angle %g deg): this collective does not autorotate at this flight "
            "condition",
-           isfinite(hi) ? q1 : NAN, w1, V, alpha / AB_DEG);
+           q_min, w_min, V, alpha / AB_DEG);
   AB_CHECK(done, AB_E_NO_CONVERGENCE,
            "autorotation: no rotor speed with zero shaft torque after %d iterations (airspeed %g m/s, disk angle %g "
            "deg; last %g rad/s, torque %g N m): the collective may not autorotate at this flight condition",
