@@ -73,7 +73,7 @@ ab_status ab_coupling_autorotation(ab_ctx *ctx, ab_coupling_rotor *r, double V, 
    * low-speed side (diverged, or Q > 0 and falling); secant steps when the secant slope is positive and the step stays
    * inside (max(lo, floor), hi) and within a factor 1.5 of the last speed, else bisection of a finite bracket, else 1.5
    * times up from its low end (or down from hi). Converged when the step is below tol with a positive secant slope and
-   * a speed with Q < 0 seen, or when |CQ| <= 1e-9. */
+   * a speed with Q < 0 seen, or when |CQ| <= 1e-10. */
   double w0 = r->Omega, w1 = 1.05 * r->Omega, q0 = NAN, q1 = NAN, lo = 0.0, hi = INFINITY, floor_w = 0.0;
   double q_min = INFINITY, w_min = NAN; /* the least torque found, for the message when there is no autorotation */
   int ok0 = 0, ok1 = 0, it = 0, done = 0;
@@ -84,9 +84,9 @@ ab_status ab_coupling_autorotation(ab_ctx *ctx, ab_coupling_rotor *r, double V, 
     classify(w1, q1, ok1, &lo, &hi, &floor_w);
     if (ok1 && q1 < q_min) q_min = q1, w_min = w1;
     const double slope = ok0 && ok1 ? (q1 - q0) / (w1 - w0) : NAN;
-    /* torque at the solution's level of CQ (1e-9, against 1e-4 for a rotor's profile torque): zero to the loop's
+    /* torque at the solution's level of CQ (1e-10, against 1e-4 for a rotor's profile torque): zero to the loop's
      * accuracy, too small for its sign or slope to tell the side */
-    const double q_tiny = 1e-9 * r->norm_T * r->R;
+    const double q_tiny = 1e-10 * r->norm_T * r->R;
     if (ok1 && fabs(q1) <= q_tiny) {
       done = 1;
       break;
