@@ -21,8 +21,9 @@ static ab_status plot_history(ab_ctx *ctx, const ab_cli_common *c, const char *f
   static const char *tnames[3] = {"tip flap w (blade 1)", "tip lag v (blade 1)", "tip torsion (blade 1)"};
   static const char *fn[3] = {"X (aft)", "Y (starboard)", "Z (thrust)"},
                     *mn[3] = {"L (roll, about X)", "M (pitch, about Y)", "N (about Z, -torque)"};
+  const int speed = ab_coupling_rotor_speed_free(rot); /* the history's last columns: omega, its rate, q_drive */
   AB_ALLOC(x, nrow);
-  AB_ALLOC(col, (size_t)9 * nrow);
+  AB_ALLOC(col, (size_t)10 * nrow);
   for (int i = 0; i < nrow; i++) {
     const double *rw = rows + (size_t)i * nc;
     x[i] = rw[0] * omega / (2.0 * AB_PI);
@@ -30,6 +31,7 @@ static ab_status plot_history(ab_ctx *ctx, const ab_cli_common *c, const char *f
     col[nrow + i] = rw[3];
     col[2 * nrow + i] = rw[4];
     for (int d = 0; d < 6; d++) col[(size_t)(3 + d) * nrow + i] = rw[hub + d];
+    if (speed) col[(size_t)9 * nrow + i] = rw[nc - 3] / AB_RPM;
   }
   ab_plot_series s0[2], s1[1], s2[3], s3[3];
   for (int k = 0; k < 2; k++) s0[k] = (ab_plot_series){tnames[k], nrow, x, col + (size_t)k * nrow, AB_PLOT_LINES, 0, 0};
@@ -48,12 +50,16 @@ static ab_status plot_history(ab_ctx *ctx, const ab_cli_common *c, const char *f
            "set arrow from first %.17g, graph 0 to first %.17g, graph 1 nohead dt 2 lc rgb 'gray40'\n"
            "set label 'averaged revolution' at first %.17g, graph 0.93 right offset -0.5,0 tc rgb 'gray40'",
            last, last, last);
-  const ab_plot pan[4] = {{NULL, "", "revolutions", "tip deflection [m]", 0, 0, 0, 0, mark, 2, s0},
-                          {NULL, "", "revolutions", "tip torsion [deg]", 0, 0, 0, 0, mark, 1, s1},
-                          {NULL, "", "revolutions", "hub force [N]", 0, 0, 0, 0, mark, 3, s2},
-                          {NULL, "", "revolutions", "hub moment [N m]", 0, 0, 0, 0, mark, 3, s3}};
+  ab_plot_series s4[1] = {{"rotor speed", nrow, x, col + (size_t)9 * nrow, AB_PLOT_LINES, 0, 0}};
+  ab_cli_plot_series_look(0, &s4[0]);
+  const char *xl = speed ? "revolutions (at the starting speed)" : "revolutions";
+  const ab_plot pan[5] = {{NULL, "", xl, "tip deflection [m]", 0, 0, 0, 0, mark, 2, s0},
+                          {NULL, "", xl, "tip torsion [deg]", 0, 0, 0, 0, mark, 1, s1},
+                          {NULL, "", xl, "hub force [N]", 0, 0, 0, 0, mark, 3, s2},
+                          {NULL, "", xl, "hub moment [N m]", 0, 0, 0, 0, mark, 3, s3},
+                          {NULL, "", xl, "rotor speed [rpm]", 0, 0, 0, 0, mark, 1, s4}};
   char buf[4096];
-  AB_TRY(ab_cli_plot_panels(ctx, ab_cli_out_path(c, file, buf, sizeof buf), title, 4, pan));
+  AB_TRY(ab_cli_plot_panels(ctx, ab_cli_out_path(c, file, buf, sizeof buf), title, speed ? 5 : 4, pan));
   ab_cli_wrote(c, buf);
 cleanup:
   ab_free(x);

@@ -110,6 +110,8 @@ if r.returncode == 0:
     check(s["rotor_speed_final"] > w0, "the rotor speeds up from 360 rpm in autorotative flow (%.4f > %.4f rad/s)"
           % (s["rotor_speed_final"], w0))
     head = open("free.csv").read().split("\n")[1].split(",")
+    rp = run("simulate", "free.yaml", "--airspeed", "40", "--alpha-disk", "8", "--revs", "3", "--plot", "free.png")
+    check(rp.returncode == 0 and os.path.getsize("free.png") > 10000, "simulate --plot with the rotor-speed panel")
     check(head[-3:] == ["omega", "omega_dot", "q_drive"], "history columns omega, omega_dot, q_drive")
 for bad, what in ((["--airspeed", "40", "--mu", "0.1"], "not both"), (["--alpha-disk", "5"], "goes with --airspeed"),
                   (["--rpm", "-3"], "--rpm must be > 0")):
