@@ -68,11 +68,12 @@ static const command commands[] = {
      "  forward flight: Floquet exponents; real part [1/s] > 0 is unstable",
      "aeroelastic stability: modal damping and frequency of the linearised rotor (one speed or a sweep)", 0},
     {"linearize", ab_cli_linearize,
-     "aeroblade linearize MODEL [--ct X | --collective DEG] [--mu X] [--modes N] [--json]\n"
+     "aeroblade linearize MODEL [--ct X | --collective DEG] [--mu X] [--modes N] [-o FILE.mat|.json] [--json]\n"
      "  the derivatives of the hub forces X, Y, Z, moments L, M, N (fixed hub frame) and shaft torque Q by the hub's\n"
      "  velocity u, v, w, rate p, q, r, the controls theta_0, theta_1c, theta_1s and the rotor speed, about the\n"
-     "  trimmed (or fixed-collective) periodic state, blade and inflow states re-equilibrated",
-     "quasi-static rotor derivatives for a flight model (hub loads and torque per velocity, rate, control)", 1},
+     "  trimmed (or fixed-collective) periodic state, blade and inflow states re-equilibrated; -o writes the\n"
+     "  aeroelastic linear model A, B, C, D (multiblade coordinates, named states, inputs and outputs)",
+     "rotor derivatives and the aeroelastic linear model for a flight model", 1},
     {"sweep", ab_cli_sweep_command,
      "aeroblade sweep STUDY.yaml [-o FILE.csv] [--resume] [--json]\n"
      "  STUDY.yaml: model, analysis (modes|trim|stability|simulate), options, and a grid, cases or monte_carlo\n"
@@ -94,10 +95,12 @@ static const command commands[] = {
      "write the aeroblade model (YAML + CSV) of a BModes input", 0},
     {"export", ab_cli_export,
      "aeroblade export MODEL --format mat|json -o FILE [--modes N] [--structure-only] [--json]\n"
+     "                [--linear [--ct X | --collective DEG] [--mu X]]\n"
      "aeroblade export MODEL --format elastodyn -o FILE.dat [--rpm X] [--json]\n"
      "  --structure-only: no aero block needed (no airfoils, chord 0, meta inflow \"none\"; not loadable by the\n"
      "  runtime). elastodyn: OpenFAST ElastoDyn blade file, distributed properties and the x^2..x^6 polynomials\n"
-     "  of flap 1, flap 2, edge 1 fitted to the cantilevered modes at --rpm (default 0, non-rotating)",
+     "  of flap 1, flap 2, edge 1 fitted to the cantilevered modes at --rpm (default 0, non-rotating).\n"
+     "  --linear: the aeroelastic linear model of `linearize` added (lti_A .. lti_D, named)",
      "export the reduced blade for a flight model (MAT v5 or JSON) or an ElastoDyn blade file", 0},
 };
 #define N_COMMANDS ((int)(sizeof commands / sizeof commands[0]))
