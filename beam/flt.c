@@ -41,9 +41,11 @@
  *             is required (checked). Same section model as timoshenko.c;
  *   e_sc      the element's v, w, u DOFs are those of the shear-centre axis (the flexural axis of a
  *             shear-rigid beam with free warping; the reference axis is then not the flexural axis).
- *             All offsets are re-measured from it: e_g = e_cg - e_sc, e_A = e_tc - e_sc. For
- *             e_sc = 0 (the usual case) the DOFs are the reference axis's; _interp returns
- *             reference-axis values either way. Frequencies do not depend on this choice of axis.
+ *             All offsets are re-measured from it: e_g = e_cg - e_sc, e_A = e_tc - e_sc, and the mass
+ *             moments J by the parallel-axis rule. That axis is the blade axis through the rotor centre
+ *             (R0 = (r, p) in the centrifugal potential, as in timoshenko.c), so the reference axis only
+ *             locates the offsets: a section described from two reference axes gives the same matrices
+ *             (tests/beam/test_beam_refaxis.c). _interp returns reference-axis values.
  * Energies (primes d/dx; kappa_c = v'' cos theta + w'' sin theta, kappa_n = w'' cos theta - v'' sin theta):
  *   Ke:  U = 1/2 [ EA (u' - e_A kappa_c)^2 + EI_lag kappa_c^2 + EI_flap kappa_n^2 + GJ phi'^2 ]
  *        ([HD] strain energy about the tension centre; EI_flap, EI_lag principal stiffnesses about it)
@@ -72,11 +74,11 @@
  * Not modelled: pretwist-rate couplings (EA kA2 theta' u' phi', EB1 theta'^2 phi' of [HD]), warping,
  * the cos^2 beta_p reduction of the tension by precone (tau follows the beam_impl.h contract).
  */
-#include "beam/beam_impl.h"
-
 #include <float.h>
 #include <math.h>
 #include <string.h>
+
+#include "beam/beam_impl.h"
 
 #define NDOF 15
 #define NG 10 /* generalised quantities: u u' v v' v'' w w' w'' phi phi' */
@@ -87,19 +89,31 @@ enum { G_U = 0, G_U1, G_V, G_V1, G_V2, G_W, G_W1, G_W2, G_P, G_P1 };
 
 /* Element DOF indices. */
 enum {
-  D_U0 = 0, D_V0 = 1, D_W0 = 2, D_P0 = 3, D_VS0 = 4, D_WS0 = 5,
-  D_U1 = 6, D_V1 = 7, D_W1 = 8, D_P1 = 9, D_VS1 = 10, D_WS1 = 11,
-  D_PM = 12, D_UA = 13, D_UB = 14
+  D_U0 = 0,
+  D_V0 = 1,
+  D_W0 = 2,
+  D_P0 = 3,
+  D_VS0 = 4,
+  D_WS0 = 5,
+  D_U1 = 6,
+  D_V1 = 7,
+  D_W1 = 8,
+  D_P1 = 9,
+  D_VS1 = 10,
+  D_WS1 = 11,
+  D_PM = 12,
+  D_UA = 13,
+  D_UB = 14
 };
 
 /* Section quantities at one point, offsets and second moments relative to the DOF (shear-centre) axis. */
 typedef struct flt_pt {
   double m, EI_flap, EI_lag, GJ, EA, kA2;
-  double ct, st;          /* cos, sin theta */
-  double eA;              /* tension centre ahead of the DOF axis */
-  double ay, az;          /* DOF axis position from the reference axis */
-  double cy, cz;          /* centre of mass from the DOF axis */
-  double Jyy, Jyz, Jzz;   /* mass second moments about the DOF axis */
+  double ct, st;        /* cos, sin theta */
+  double eA;            /* tension centre ahead of the DOF axis */
+  double ay, az;        /* DOF axis position from the reference axis */
+  double cy, cz;        /* centre of mass from the DOF axis */
+  double Jyy, Jyz, Jzz; /* mass second moments about the DOF axis */
 } flt_pt;
 
 /* Section quantities at local fraction t (table interval iv, or -1: found; beam_impl.h); ds: d/dx (may be NULL). */
@@ -138,23 +152,23 @@ static void section_at(const ab_beam_elem_in *in, double t, int iv, flt_pt *p, a
  * Dg: skew gyroscopic per Omega (A - A^T). sp, cp: sin, cos of the precone; r: radius of the point. */
 static void coefficients(const flt_pt *p, double tau, double r, double sp, double cp, double *Dm, double *Dk,
                          double *Dw, double *Dg) {
-  const double m = p->m, cy = p->cy, cz = p->cz, ay = p->ay, az = p->az;
+  const double m = p->m, cy = p->cy, cz = p->cz;
   const double Jyy = p->Jyy, Jyz = p->Jyz, Jzz = p->Jzz, c = p->ct, s = p->st, sp2 = sp * sp;
   memset(Dm, 0, sizeof(double) * NG * NG);
   memset(Dk, 0, sizeof(double) * NG * NG);
   memset(Dw, 0, sizeof(double) * NG * NG);
   memset(Dg, 0, sizeof(double) * NG * NG);
-#define SYM(D, i, j, val)                                                                                    \
-  do {                                                                                                       \
-    double v_ = (val);                                                                                       \
-    (D)[(i) * NG + (j)] += v_;                                                                               \
-    if ((i) != (j)) (D)[(j) * NG + (i)] += v_;                                                               \
+#define SYM(D, i, j, val)                    \
+  do {                                       \
+    double v_ = (val);                       \
+    (D)[(i)*NG + (j)] += v_;                 \
+    if ((i) != (j)) (D)[(j)*NG + (i)] += v_; \
   } while (0)
-#define SKEW(D, i, j, val)                                                                                   \
-  do {                                                                                                       \
-    double v_ = (val);                                                                                       \
-    (D)[(i) * NG + (j)] += v_;                                                                               \
-    (D)[(j) * NG + (i)] -= v_;                                                                               \
+#define SKEW(D, i, j, val)   \
+  do {                       \
+    double v_ = (val);       \
+    (D)[(i)*NG + (j)] += v_; \
+    (D)[(j)*NG + (i)] -= v_; \
   } while (0)
   /* kinetic energy: d1 = (u - v' p_y - w' p_z, v - phi p_z, w + phi p_y) integrated over the section */
   SYM(Dm, G_U, G_U, m);
@@ -197,16 +211,16 @@ static void coefficients(const flt_pt *p, double tau, double r, double sp, doubl
   SYM(Dw, G_U, G_P, m * cp * cy * sp);
   SYM(Dw, G_V, G_V, -m);
   SYM(Dw, G_V, G_P, m * cz);
-  SYM(Dw, G_V1, G_V1, Jyy * sp2 + m * ay * cy);
+  SYM(Dw, G_V1, G_V1, Jyy * sp2);
   SYM(Dw, G_V1, G_W, -m * cp * cy * sp);
-  SYM(Dw, G_V1, G_W1, Jyz * sp2 + m * ay * cz);
-  SYM(Dw, G_V1, G_P, (Jzz - Jyy) * cp * sp + m * cz * (az * cp * sp - r * (1.0 - sp2)));
+  SYM(Dw, G_V1, G_W1, Jyz * sp2);
+  SYM(Dw, G_V1, G_P, (Jzz - Jyy) * cp * sp - m * cz * r * (1.0 - sp2));
   SYM(Dw, G_W, G_W, -m * sp2);
   SYM(Dw, G_W, G_W1, -m * cp * cz * sp);
   SYM(Dw, G_W, G_P, -m * cy * sp2);
-  SYM(Dw, G_W1, G_W1, Jzz * (2.0 * sp2 - 1.0) + m * cz * sp * (az * sp - cp * r));
-  SYM(Dw, G_W1, G_P, -2.0 * Jyz * cp * sp + m * cy * (r * (1.0 - sp2) - az * cp * sp));
-  SYM(Dw, G_P, G_P, (Jyy - Jzz) * (1.0 - sp2) + m * (ay * cy + az * cz * sp2 - cp * cz * r * sp));
+  SYM(Dw, G_W1, G_W1, Jzz * (2.0 * sp2 - 1.0) - m * cz * sp * cp * r);
+  SYM(Dw, G_W1, G_P, -2.0 * Jyz * cp * sp + m * cy * r * (1.0 - sp2));
+  SYM(Dw, G_P, G_P, (Jyy - Jzz) * (1.0 - sp2) - m * cp * cz * r * sp);
 
   /* gyroscopic, per Omega: G = A - A^T from integral d_dot . (n x d) dm */
   SKEW(Dg, G_U, G_V, -2.0 * m * cp);
@@ -226,7 +240,8 @@ static void coefficients(const flt_pt *p, double tau, double r, double sp, doubl
 static void shape_rows(double xi, double L, double *B) {
   const double x2 = xi * xi, x3 = x2 * xi;
   memset(B, 0, sizeof(double) * NG * NDOF);
-  /* Hermite cubics: H1 = 1 - 3 xi^2 + 2 xi^3, H2 = L (xi - 2 xi^2 + xi^3), H3 = 3 xi^2 - 2 xi^3, H4 = L (xi^3 - xi^2) */
+  /* Hermite cubics: H1 = 1 - 3 xi^2 + 2 xi^3, H2 = L (xi - 2 xi^2 + xi^3), H3 = 3 xi^2 - 2 xi^3, H4 = L (xi^3 - xi^2)
+   */
   const double H[4] = {1.0 - 3.0 * x2 + 2.0 * x3, L * (xi - 2.0 * x2 + x3), 3.0 * x2 - 2.0 * x3, L * (x3 - x2)};
   const double H1[4] = {(-6.0 * xi + 6.0 * x2) / L, 1.0 - 4.0 * xi + 3.0 * x2, (6.0 * xi - 6.0 * x2) / L,
                         3.0 * x2 - 2.0 * xi};
@@ -264,10 +279,10 @@ static void shape_rows(double xi, double L, double *B) {
 
 /* Element DOFs on which each generalised quantity depends (the non-zero columns of its B row). */
 static const int q_cols[NG][4] = {
-    {D_U0, D_UA, D_UB, D_U1}, {D_U0, D_UA, D_UB, D_U1},                               /* u, u' */
+    {D_U0, D_UA, D_UB, D_U1},   {D_U0, D_UA, D_UB, D_U1},                               /* u, u' */
     {D_V0, D_VS0, D_V1, D_VS1}, {D_V0, D_VS0, D_V1, D_VS1}, {D_V0, D_VS0, D_V1, D_VS1}, /* v, v', v'' */
     {D_W0, D_WS0, D_W1, D_WS1}, {D_W0, D_WS0, D_W1, D_WS1}, {D_W0, D_WS0, D_W1, D_WS1}, /* w, w', w'' */
-    {D_P0, D_PM, D_P1, -1},     {D_P0, D_PM, D_P1, -1}};                              /* phi, phi' */
+    {D_P0, D_PM, D_P1, -1},     {D_P0, D_PM, D_P1, -1}};                                /* phi, phi' */
 
 /* out += w B^T D B (B: NG x NDOF, D: NG x NG; out row-major ndof x ndof as beam_impl.h says), using the
  * sparsity of B (each row has at most 4 non-zero columns) and of D. */
@@ -290,13 +305,12 @@ static void add_btdb(const double *B, const double *D, double w, double *out) {
 /* Last guard on a section (the reader validates first). which = "inboard"/"outboard". */
 static ab_status check_section(ab_ctx *ctx, const ab_beam_sec *s, const char *which, double r) {
   ab_status st = AB_OK;
-  const double v[] = {s->m, s->EI_flap, s->EI_lag, s->GJ, s->EA, s->I_flap, s->I_lag, s->theta, s->theta_I,
-                      s->e_cg, s->e_tc, s->e_sc, s->kA2};
+  const double v[] = {s->m,     s->EI_flap, s->EI_lag, s->GJ,   s->EA,   s->I_flap, s->I_lag,
+                      s->theta, s->theta_I, s->e_cg,   s->e_tc, s->e_sc, s->kA2};
   for (size_t i = 0; i < sizeof v / sizeof v[0]; i++)
     AB_CHECK(isfinite(v[i]), AB_E_INPUT, "flt element: %s section at r = %g m has a non-finite property", which, r);
   AB_CHECK(s->m > 0.0, AB_E_INPUT, "flt element: mass must be > 0 [kg/m] at r = %g m, got %g", r, s->m);
-  AB_CHECK(s->EI_flap > 0.0, AB_E_INPUT, "flt element: EI_flap must be > 0 [N m^2] at r = %g m, got %g", r,
-           s->EI_flap);
+  AB_CHECK(s->EI_flap > 0.0, AB_E_INPUT, "flt element: EI_flap must be > 0 [N m^2] at r = %g m, got %g", r, s->EI_flap);
   AB_CHECK(s->EI_lag > 0.0, AB_E_INPUT, "flt element: EI_lag must be > 0 [N m^2] at r = %g m, got %g", r, s->EI_lag);
   AB_CHECK(s->GJ > 0.0, AB_E_INPUT, "flt element: GJ must be > 0 [N m^2] at r = %g m, got %g", r, s->GJ);
   AB_CHECK(s->EA > 0.0, AB_E_INPUT, "flt element: EA must be > 0 [N] at r = %g m, got %g", r, s->EA);
@@ -324,8 +338,8 @@ ab_status ab_beam_elem_flt(ab_ctx *ctx, const ab_beam_elem_in *in, ab_beam_elem_
   AB_CHECK(in && out, AB_E_USAGE, "flt element: NULL argument");
   AB_CHECK(isfinite(in->r0) && isfinite(in->r1) && in->r1 > in->r0, AB_E_INPUT,
            "flt element: node radii must increase, got r0 = %g m, r1 = %g m", in->r0, in->r1);
-  AB_CHECK(in->n_gauss >= 2 && in->n_gauss <= FLT_MAX_GAUSS, AB_E_USAGE,
-           "flt element: n_gauss must be 2..%d, got %d", FLT_MAX_GAUSS, in->n_gauss);
+  AB_CHECK(in->n_gauss >= 2 && in->n_gauss <= FLT_MAX_GAUSS, AB_E_USAGE, "flt element: n_gauss must be 2..%d, got %d",
+           FLT_MAX_GAUSS, in->n_gauss);
   AB_CHECK(ab_beam_elem_n_inner_stations(in) < AB_BEAM_QUAD_MAXSUB, AB_E_USAGE,
            "flt element [%g, %g] m holds %d section stations, at most %d: use more elements", in->r0, in->r1,
            ab_beam_elem_n_inner_stations(in), AB_BEAM_QUAD_MAXSUB - 1);
@@ -339,7 +353,7 @@ ab_status ab_beam_elem_flt(ab_ctx *ctx, const ab_beam_elem_in *in, ab_beam_elem_
   out->ndof = NDOF;
   for (int nd = 0; nd < 2; nd++) {
     const int slots[6] = {AB_BEAM_U, AB_BEAM_V, AB_BEAM_W, AB_BEAM_PHI, AB_BEAM_VS, AB_BEAM_WS};
-    const ab_beam_kind kinds[6] = {AB_BEAM_KIND_AXIAL, AB_BEAM_KIND_LAG,  AB_BEAM_KIND_FLAP,
+    const ab_beam_kind kinds[6] = {AB_BEAM_KIND_AXIAL,   AB_BEAM_KIND_LAG, AB_BEAM_KIND_FLAP,
                                    AB_BEAM_KIND_TORSION, AB_BEAM_KIND_LAG, AB_BEAM_KIND_FLAP};
     for (int k = 0; k < 6; k++) {
       out->node[6 * nd + k] = nd;

@@ -5,3 +5,4 @@ ab_test(test_beam_assembly SOURCES test_beam_assembly.c LIBS ab_modal ab_beam ab
 ab_test(test_beam_examples SOURCES test_beam_examples.c LIBS ab_modal ab_beam ab_input ab::lapacke)
 ab_test(test_beam_gauss SOURCES test_beam_gauss.c LIBS ab_modal ab_beam ab_input ab::lapacke)
 ab_test(test_beam_elemref SOURCES test_beam_elemref.c LIBS ab_beam)
+ab_test(test_beam_refaxis SOURCES test_beam_refaxis.c LIBS ab_modal ab_beam ab::lapacke)

@@ -1,8 +1,8 @@
 # Symbolic derivation of the flt element's section coefficient tables (beam/flt.c, coefficients()).
 # SPDX-License-Identifier: GPL-2.0-or-later
 # Run: python3 derive_flt.py   (sympy). Not a test: documentation of where the tables come from.
-# A section point at offset p = (0, py, pz) from the DOF axis (itself at a = (0, ay, az) from the reference
-# axis) is displaced by d = (u, v, w) + Rz(zeta) Ry(-beta) Rx(phi) p - p (Hodges & Dowell 1974 rotation
+# A section point at offset p = (0, py, pz) from the DOF (shear-centre) axis, which runs through the rotor
+# centre (R0 = (r, py, pz), so that the answer does not depend on where the reference axis is) is displaced by d = (u, v, w) + Rz(zeta) Ry(-beta) Rx(phi) p - p (Hodges & Dowell 1974 rotation
 # sequence, sin zeta = v', sin beta = w'), expanded to second order. Section integrals replace
 # 1, py, pz, py^2, py pz, pz^2 by m, m cy, m cz, Jyy, Jyz, Jzz. Printed: the kinetic-energy matrix D_M,
 # the centrifugal-potential matrix (per Omega^2) and the gyroscopic matrix A - A^T (per Omega) over the
@@ -13,7 +13,7 @@ u,up,v,vp,vpp,w,wp,wpp,ph,php = sp.symbols('u up v vp vpp w wp wpp ph php')
 ud,upd,vd,vpd,vppd,wd,wpd,wppd,phd,phpd = sp.symbols('ud upd vd vpd vppd wd wpd wppd phd phpd')
 g = [u,up,v,vp,vpp,w,wp,wpp,ph,php]
 gd = [ud,upd,vd,vpd,vppd,wd,wpd,wppd,phd,phpd]
-py,pz,r,ay,az,Sp,Cp = sp.symbols('py pz r ay az sp cp')
+py,pz,r,Sp,Cp = sp.symbols('py pz r sp cp')
 def Rz(a): return sp.Matrix([[sp.cos(a),-sp.sin(a),0],[sp.sin(a),sp.cos(a),0],[0,0,1]])
 def Rym(b): return sp.Matrix([[sp.cos(b),0,-sp.sin(b)],[0,1,0],[sp.sin(b),0,sp.cos(b)]])
 def Rx(a): return sp.Matrix([[1,0,0],[0,sp.cos(a),-sp.sin(a)],[0,sp.sin(a),sp.cos(a)]])
@@ -28,7 +28,7 @@ print('d1 =', list(d1)); print('d2 =', list(d2))
 rep = {x: xd for x,xd in zip(g,gd)}
 d1dot = d1.subs(rep, simultaneous=True)
 n = sp.Matrix([Sp,0,Cp])
-R0 = sp.Matrix([r, ay+py, az+pz])
+R0 = sp.Matrix([r, py, pz])
 P = sp.eye(3) - n*n.T
 m,cy,cz,Jyy,Jyz,Jzz = sp.symbols('m cy cz Jyy Jyz Jzz')
 def secint(e):
