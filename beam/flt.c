@@ -56,11 +56,9 @@
  *        spin softening -m v^2, axial -m cos^2 beta_p u^2, propeller moment (J_yy - J_zz) phi^2,
  *        centrifugal flap/lag-torsion r m e_g (w' cos theta - v' sin theta) phi of [HD], rotary
  *        inertia terms), with the section point displacement d of the [HD] rotation sequence expanded
- *        to second order. Convention note: a rotation-vector expansion (timoshenko.c,
- *        ab_beam_rigid_inertia) gives half this centrifugal e_g coupling; the two differ by the
- *        second-order lag rotation w' phi / 2 times the static centrifugal lag moment of the offset
- *        centre of mass, which a linearisation about the undeformed (not equilibrium) blade cannot
- *        settle. tests/beam_flt/test_flt_cross.c measures the effect (<= 6e-4 in frequency there).
+ *        to second order. timoshenko.c (ab_beam_rigid_inertia) expands the same sequence, so the two
+ *        elements share this potential (docs/theory.md, "Centrifugal c.g.-offset couplings";
+ *        tests/beam/test_beam_cgoffset.c).
  *   M:   T = 1/2 integral_A |d_dot|^2 dm (translation, rotary inertia J, offset coupling m e_g).
  *   G:   Coriolis, from integral_A d_dot . (n x d) dm = q_dot^T A q per unit Omega: G = A - A^T, so that
  *        M q'' + Omega G q' + (Ke + Omega^2 Kw) q = 0.

@@ -41,7 +41,8 @@
  * G = 2 int E^T [omega]x E dm, and the centrifugal potential -1/2 Omega^2 int |omega x p|^2 dm
  * (spin softening -m Omega^2 on v and u, the propeller moment Omega^2 (I_lag - I_flap) cos 2 theta_I in
  * torsion, cf. Bir 2009 AIAA 2009-1035 / Hodges & Dowell 1974 eqs 17-19; offset couplings
- * m Omega^2 x e_cg (w' cos theta - v' sin theta) phi).
+ * m Omega^2 x e_cg (w' cos theta - v' sin theta) phi), the section rotation taken to second order as the
+ * Hodges-Dowell lag-flap-twist sequence, as in flt.c (docs/theory.md, "Centrifugal c.g.-offset couplings").
  * Geometric stiffness of the centrifugal tension (Hodges & Dowell 1974 eq 29):
  *     U_T = int T(x) [ (v'^2 + w'^2)/2 - e_A phi kappa_n + kA2 phi'^2/2 ] dx,
  * T(x) = T1_coef + int_x^{r1} m s ds per Omega^2 (s from the rotor centre; the cos^2 reduction of the
@@ -632,7 +633,10 @@ void ab_beam_elem_timoshenko_interp(const ab_beam_elem_in *in, const double *q, 
  *   gyroscopic    Gs = 2 int E^T [w]x E dm      (Lagrange: d/dt dT/dz' - dT/dz  ->  Omega Gs z')
  *   centrifugal   Ks = -(int E^T P E dm) - 1/2 Hess_alpha g,   P = I - w w^T,
  *                 g = (r P e_x)^T (a a^T - |a|^2 I) S + int rho^T P (a a^T - |a|^2 I) rho dm
- * (the second-order rotation terms p2 = 1/2 a x (a x rho)). Integrals over rho follow from m, S, Q. */
+ * (the second-order rotation terms p2 = 1/2 a x (a x rho) of the rotation vector), plus the second-order part of
+ * the Hodges-Dowell sequence Rz(a_z) Ry(a_y) Rx(a_x) beyond it, da x rho with da = 1/2 (-a_y a_z, a_x a_z,
+ * -a_x a_y), whose potential is -Omega^2 da . h, h = S x (r P e_x) + w x (Q w). Integrals over rho follow from m,
+ * S, Q. */
 static void crossmat(const double v[3], double X[9]) {
   X[0] = 0;
   X[1] = -v[2];
@@ -712,6 +716,18 @@ void ab_beam_rigid_inertia(double m, const double S[3], const double Q[9], doubl
         H[i * 3 + j] = S[i] * a[j] + a[i] * S[j] - 2.0 * aS * I3[i * 3 + j] + T2[i * 3 + j] + T2[j * 3 + i] -
                        2.0 * trPQ * I3[i * 3 + j];
     for (int k = 0; k < 9; k++) B[k] = T1[k] - 0.5 * H[k];
+    { /* Hodges-Dowell rotation sequence instead of the rotation vector: its second-order rotation is
+         alpha + da, da = 1/2 (-a_y a_z, a_x a_z, -a_x a_y); the potential gains -da . h per Omega^2 with
+         h = S x a + w x (Q w) (h = int rho x P (r e_x + rho) dm, the gradient of -V_c / Omega^2) */
+      double Qw[3], h[3];
+      for (int i = 0; i < 3; i++) Qw[i] = Q[i * 3 + 0] * w[0] + Q[i * 3 + 1] * w[1] + Q[i * 3 + 2] * w[2];
+      h[0] = S[1] * a[2] - S[2] * a[1] + w[1] * Qw[2] - w[2] * Qw[1];
+      h[1] = S[2] * a[0] - S[0] * a[2] + w[2] * Qw[0] - w[0] * Qw[2];
+      h[2] = S[0] * a[1] - S[1] * a[0] + w[0] * Qw[1] - w[1] * Qw[0];
+      B[1 * 3 + 2] += 0.5 * h[0], B[2 * 3 + 1] += 0.5 * h[0];
+      B[0 * 3 + 2] -= 0.5 * h[1], B[2 * 3 + 0] -= 0.5 * h[1];
+      B[0 * 3 + 1] += 0.5 * h[2], B[1 * 3 + 0] += 0.5 * h[2];
+    }
     put_block(Ks, 1, 1, B, 1.0);
   }
 }

@@ -56,6 +56,18 @@ AB_TEST_MAYBE_UNUSED static void bf_col(bf_model *f, int c, const double *v) {
   for (int i = 0; i < f->m.sections.n; i++) f->col[c][i] = v[i];
 }
 
+/* BModes CertTest01's mid-span section (blade_sec_props.dat, sec_loc 0.47368) as a uniform blade: hub 1.75 m,
+ * R 35 m, 60 rpm, clamped, signs as the BModes import makes them (twist -3.1 deg, c.g. 0.164 m aft), sc = tc = 0
+ * (the c.g.-offset blade of issue 15). */
+AB_TEST_MAYBE_UNUSED static void bf_test01_midspan(bf_model *f, int nel) {
+  const double tw[2] = {-3.1 * AB_DEG, -3.1 * AB_DEG}, cg[2] = {-0.164, -0.164};
+  bf_uniform(f, 1.75, 35.0 - 1.75, 138.123, 75.23e6, 255.87e6, 8.48e6, 1809.6e6, 1.635, 28.387, nel);
+  f->m.name = (char *)"Test01 mid-span section, uniform";
+  f->m.rotor.omega = 2 * AB_PI;
+  bf_col(f, AB_INPUT_COL_TWIST, tw);
+  bf_col(f, AB_INPUT_COL_CG_OFFSET, cg);
+}
+
 /* Lowest n modes at (H = 1, Omega) by ARPACK (ab_modal), classified. */
 AB_TEST_MAYBE_UNUSED static ab_modal_result *bf_modes(ab_ctx *ctx, const ab_beam *b, double Omega, int n) {
   ab_modal_opts o;

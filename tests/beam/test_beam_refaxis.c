@@ -4,17 +4,6 @@
 #include "ab_test.h"
 #include "beam_fixture.h"
 
-/* BModes CertTest01's mid-span section (blade_sec_props.dat, sec_loc 0.47368) as a uniform blade: hub 1.75 m,
- * R 35 m, 60 rpm, clamped. Signs as the BModes import makes them (twist -3.1 deg, c.g. 0.164 m aft). */
-static void test01_uniform(bf_model *f, int nel) {
-  const double tw[2] = {-3.1 * AB_DEG, -3.1 * AB_DEG}, cg[2] = {-0.164, -0.164};
-  bf_uniform(f, 1.75, 35.0 - 1.75, 138.123, 75.23e6, 255.87e6, 8.48e6, 1809.6e6, 1.635, 28.387, nel);
-  f->m.name = (char *)"Test01 mid-span section, uniform";
-  f->m.rotor.omega = 2 * AB_PI;
-  bf_col(f, AB_INPUT_COL_TWIST, tw);
-  bf_col(f, AB_INPUT_COL_CG_OFFSET, cg);
-}
-
 static void set2(bf_model *f, int c, double v) {
   const double x[2] = {v, v};
   bf_col(f, c, x);
@@ -53,8 +42,8 @@ static void refaxis_invariance(ab_ctx *ctx, double precone) {
   for (int e = 0; e < 2; e++) {
     bf_model a, b;
     double fa[10], fb[10], worst = 0;
-    test01_uniform(&a, 40);
-    test01_uniform(&b, 40);
+    bf_test01_midspan(&a, 40);
+    bf_test01_midspan(&b, 40);
     a.m.rotor.precone = b.m.rotor.precone = precone;
     set2(&a, AB_INPUT_COL_TC_OFFSET, t);
     set2(&a, AB_INPUT_COL_AC_OFFSET, ac);

@@ -120,9 +120,9 @@ static int spd_inverse6(double A[36]) {
 
 /* Strains per unit end load at the element's Gauss points (the only section evaluations of an element). */
 typedef struct elem_pts {
-  int nq;                           /* points (all sub-intervals) */
-  double L, *xi, *wq;               /* points on [0, 1], weights summing to 1 (the quadrature's) */
-  ab_beam_quad quad;                /* sub-intervals of the section table (beam_impl.h) */
+  int nq;             /* points (all sub-intervals) */
+  double L, *xi, *wq; /* points on [0, 1], weights summing to 1 (the quadrature's) */
+  ab_beam_quad quad;  /* sub-intervals of the section table (beam_impl.h) */
   double E[NQ_MAX][24], G2[NQ_MAX][12];
 } elem_pts;
 
@@ -324,10 +324,11 @@ static ab_status ref_elem_timoshenko(ab_ctx *ctx, const ab_beam_elem_in *in, ab_
   AB_CHECK(ab_beam_elem_n_inner_stations(in) < AB_BEAM_QUAD_MAXSUB, AB_E_USAGE,
            "beam element [%g, %g] m holds %d section stations, at most %d: use more elements", in->r0, in->r1,
            ab_beam_elem_n_inner_stations(in), AB_BEAM_QUAD_MAXSUB - 1);
-  AB_CHECK(!pts_setup(in, nq, &p) && !end_loads(&p, K11, KB), AB_E_SINGULAR,
-           "beam element [%g, %g] m: the stiffness is singular there: the section stiffnesses (EI_flap, EI_lag, GJ, EA) "
-           "are too small to be represented (a zero-stiffness span); check the section table between these radii",
-           in->r0, in->r1);
+  AB_CHECK(
+      !pts_setup(in, nq, &p) && !end_loads(&p, K11, KB), AB_E_SINGULAR,
+      "beam element [%g, %g] m: the stiffness is singular there: the section stiffnesses (EI_flap, EI_lag, GJ, EA) "
+      "are too small to be represented (a zero-stiffness span); check the section table between these radii",
+      in->r0, in->r1);
 
   memset(out, 0, sizeof *out);
   out->ndof = ND;
@@ -457,7 +458,7 @@ static void put_block(double *A6, int bi, int bj, const double *B, double s) {
 }
 
 static void ref_rigid_inertia(double m, const double S[3], const double Q[9], double r, double precone, double Ms[36],
-                           double Gs[36], double Ks[36]) {
+                              double Gs[36], double Ks[36]) {
   double w[3] = {sin(precone), 0.0, cos(precone)}, W[9], P[9], Sx[9], I3[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
   double T1[9], T2[9], B[9], trQ = Q[0] + Q[4] + Q[8];
   crossmat(w, W);
@@ -500,6 +501,29 @@ static void ref_rigid_inertia(double m, const double S[3], const double Q[9], do
         H[i * 3 + j] = S[i] * a[j] + a[i] * S[j] - 2.0 * aS * I3[i * 3 + j] + T2[i * 3 + j] + T2[j * 3 + i] -
                        2.0 * trPQ * I3[i * 3 + j];
     for (int k = 0; k < 9; k++) B[k] = T1[k] - 0.5 * H[k];
+    { /* Hodges-Dowell sequence (lag z, flap y, twist x): the second-order rotation adds
+         1/2 sum_{i before j} alpha_i alpha_j e_i x e_j; its potential is -h . that, h = [S]x a + [w]x Q w */
+      const int seq[3] = {2, 1, 0};
+      double Qw[3], h[3], hx[3], hq[3];
+      for (int i = 0; i < 3; i++) Qw[i] = Q[i * 3 + 0] * w[0] + Q[i * 3 + 1] * w[1] + Q[i * 3 + 2] * w[2];
+      for (int i = 0; i < 3; i++) {
+        hx[i] = Sx[i * 3 + 0] * a[0] + Sx[i * 3 + 1] * a[1] + Sx[i * 3 + 2] * a[2];
+        hq[i] = W[i * 3 + 0] * Qw[0] + W[i * 3 + 1] * Qw[1] + W[i * 3 + 2] * Qw[2];
+        h[i] = hx[i] + hq[i];
+      }
+      for (int p = 0; p < 3; p++)
+        for (int q = p + 1; q < 3; q++) {
+          int i = seq[p], j = seq[q];
+          double ei[3] = {0}, ej[3] = {0}, c[3], v;
+          ei[i] = 1, ej[j] = 1;
+          c[0] = ei[1] * ej[2] - ei[2] * ej[1];
+          c[1] = ei[2] * ej[0] - ei[0] * ej[2];
+          c[2] = ei[0] * ej[1] - ei[1] * ej[0];
+          v = -0.5 * (h[0] * c[0] + h[1] * c[1] + h[2] * c[2]);
+          B[i * 3 + j] += v;
+          B[j * 3 + i] += v;
+        }
+    }
     put_block(Ks, 1, 1, B, 1.0);
   }
 }

@@ -3,10 +3,9 @@
  * centre-of-mass and shear-centre offsets. Also the uniform rotating beam through the assembler with --element flt
  * (issue 3: "every uniform-beam check of the modes issue passes with --element flt at the same tolerances").
  * SPDX-License-Identifier: GPL-2.0-or-later */
-#include "ab_test.h"
-
 #include <lapacke.h>
 
+#include "ab_test.h"
 #include "beam/ab_beam.h"
 #include "modal/ab_modal.h"
 
@@ -68,7 +67,8 @@ static int beam_freqs(ab_ctx *ctx, const ab_input_model *m, ab_beam_element el, 
   }
   {
     const int N = ab_beam_n_dof(b);
-    double *K = malloc(sizeof(double) * N * N), *W = malloc(sizeof(double) * N * N), *M = malloc(sizeof(double) * N * N);
+    double *K = malloc(sizeof(double) * N * N), *W = malloc(sizeof(double) * N * N),
+           *M = malloc(sizeof(double) * N * N);
     double *ev = malloc(sizeof(double) * N);
     ab_fem_matrix_to_dense(ab_beam_Ke(b), K);
     ab_fem_matrix_to_dense(ab_beam_Komega(b), W);
@@ -94,7 +94,8 @@ static int beam_kind_freqs(ab_ctx *ctx, const ab_input_model *m, ab_beam_element
   {
     const int N = ab_beam_n_dof(b);
     const ab_beam_kind *kd = ab_beam_dof_kind(b);
-    double *K = malloc(sizeof(double) * N * N), *W = malloc(sizeof(double) * N * N), *M = malloc(sizeof(double) * N * N);
+    double *K = malloc(sizeof(double) * N * N), *W = malloc(sizeof(double) * N * N),
+           *M = malloc(sizeof(double) * N * N);
     double *M0 = malloc(sizeof(double) * N * N), *ev = malloc(sizeof(double) * N);
     ab_fem_matrix_to_dense(ab_beam_Ke(b), K);
     ab_fem_matrix_to_dense(ab_beam_Komega(b), W);
@@ -258,8 +259,9 @@ static void compare_gyro(ab_ctx *ctx) {
   AB_TEST_CHECK(gyro_freqs(ctx, &c.m, AB_BEAM_TIMOSHENKO, 40.0, 1, n, t1), "timoshenko gyroscopic modes (40)");
   c.m.n_elements = 80;
   AB_TEST_CHECK(gyro_freqs(ctx, &c.m, AB_BEAM_TIMOSHENKO, 40.0, 1, n, t2), "timoshenko gyroscopic modes (80)");
-  printf("gyroscopic modes, soft-axial preconed blade, Omega = 40 rad/s\n  mode  flt without G  flt with G  timoshenko "
-         "with G  rel diff\n");
+  printf(
+      "gyroscopic modes, soft-axial preconed blade, Omega = 40 rad/s\n  mode  flt without G  flt with G  timoshenko "
+      "with G  rel diff\n");
   for (int k = 0; k < n; k++) {
     char msg[96];
     te[k] = t2[k] + (t2[k] - t1[k]) / 3.0;
@@ -333,24 +335,18 @@ int main(void) {
   set_col(&c, AB_INPUT_COL_SC_OFFSET, 0, 0, 0);
   set_col(&c, AB_INPUT_COL_TC_OFFSET, 0.015, 0.01, 0.005); /* EA e_A coupling and tension term -T e_A phi kappa_n */
   set_col(&c, AB_INPUT_COL_KA2, 3e-3, 2e-3, 1e-3);         /* tension-torsion T kA2 phi'^2 */
-  compare_converged(ctx, "same blade, cg and shear centre on the elastic axis, tension centre offset, kA2, precone 3 deg",
+  compare_converged(ctx,
+                    "same blade, cg and shear centre on the elastic axis, tension centre offset, kA2, precone 3 deg",
                     &c, 80, 40.0, 1e-5);
-  /* 3. Rotating with the centre-of-mass offset, issue 3 acceptance 0.3 %. The remaining difference (measured
-   *    6e-4 at most; the coupling acts through the centre-of-mass offset from the flexural axis, e_cg - e_sc,
-   *    so a shear-centre offset alone shows it too) is a kinematic convention, not a discretisation error: flt.c expands the section rotation
-   *    with the Hodges-Dowell lag-flap-twist Euler sequence, whose second-order axial displacement of a point at
-   *    offset p is phi (v' p_z - w' p_y), giving the full centrifugal coupling m Omega^2 r e_g (w' cos - v' sin) phi
-   *    of Hodges & Dowell 1974; timoshenko.c (ab_beam_rigid_inertia) uses the rotation vector, whose second-order
-   *    term is half of it (1/2 alpha x (alpha x p)). The two differ by the second-order lag rotation w' phi / 2
-   *    (Baker-Campbell-Hausdorff) times the static centrifugal lag moment of the offset centre of mass, a load
-   *    that the undeformed blade does not carry in equilibrium: a linearisation about the undeformed blade
-   *    cannot decide between them (linearising about the statically deflected blade, with its lag-moment
-   *    prestress, would). With that coupling halved in flt the two agree to 2e-5 (checked while writing this
-   *    test); with the centre of mass on the flexural axis (case 2) they agree as well. */
+  /* 3. Rotating with the centre-of-mass offset (issue 3 acceptance 0.3 %, issue 15: one answer). Both elements
+   *    expand the section rotation as the Hodges-Dowell lag-flap-twist sequence (docs/theory.md, "Centrifugal
+   *    c.g.-offset couplings"), so they share the centrifugal potential with its full coupling
+   *    m Omega^2 r e_g (w' cos - v' sin) phi; measured 7e-7 (with the rotation vector in the Timoshenko element,
+   *    half that coupling, it was 6e-4). */
   twisted_model(&c, 80, 0.0);
-  compare_converged(ctx, "twisted offset blade", &c, 80, 40.0, 3e-3);
+  compare_converged(ctx, "twisted offset blade", &c, 80, 40.0, 1e-5);
   twisted_model(&c, 80, 3 * AB_DEG);
-  compare_converged(ctx, "twisted offset blade, precone 3 deg", &c, 80, 40.0, 3e-3);
+  compare_converged(ctx, "twisted offset blade, precone 3 deg", &c, 80, 40.0, 1e-5);
   compare_gyro(ctx);
   ab_ctx_destroy(&ctx);
   return ab_test_summary();
