@@ -362,6 +362,31 @@ static void test_steps(ab_ctx *ctx) {
   }
 }
 
+/* Issue 15 acceptance: BModes Test01 on the file's own 12-element mesh (el_loc: 0.08 steps, then 0.1) within 0.5 %
+ * of the converged frequencies (256 uniform elements, the table-defined blade), first NMODES modes (5 bending, 1T),
+ * sections integrated at the Gauss points. The Timoshenko element meets it; flt, whose Hermite cubics carry a
+ * linear curvature across the root element where EI_lag falls 6.5x, is 0.6 % high in the lag modes there
+ * (measured 6.0e-3 on 2L), so its check is the measured level with a margin, not the acceptance. */
+static void own_mesh(ab_ctx *ctx, ab_input_model *t01) {
+  static const ab_beam_element els[2] = {AB_BEAM_TIMOSHENKO, AB_BEAM_FLT};
+  static const double tol[2] = {5e-3, 7e-3};
+  for (int e = 0; e < 2; e++) {
+    double ref[NMODES], f[NMODES], worst = 0;
+    char lab[NMODES][8], l2[NMODES][8];
+    int rc = freqs(ctx, t01, 256, els[e], SCHEME_GAUSS, ref, lab) || freqs(ctx, t01, 0, els[e], SCHEME_GAUSS, f, l2);
+    AB_TEST_CHECK(rc == 0, "Test01 %s: own mesh and 256 elements solved", ab_beam_element_name(els[e]));
+    if (rc) continue;
+    printf("Test01 %s, own 12-element mesh vs 256 elements:", ab_beam_element_name(els[e]));
+    for (int k = 0; k < NMODES; k++) {
+      printf(" %s %+.2e", lab[k], f[k] / ref[k] - 1);
+      worst = fmax(worst, fabs(f[k] / ref[k] - 1));
+    }
+    printf(" (worst %.2e)\n", worst);
+    AB_TEST_CHECK(worst < tol[e], "Test01 %s, own 12-element mesh: worst error %.2e < %.1e",
+                  ab_beam_element_name(els[e]), worst, tol[e]);
+  }
+}
+
 static ab_input_model *load(ab_ctx *ctx, const char *path) {
   ab_input_model *m = NULL;
   if (ab_input_model_read(ctx, path, &m) != AB_OK)
@@ -378,6 +403,7 @@ int main(void) {
   ab_ctx_clear(ctx);
   t01 = load(ctx, AB_REFERENCE_DIR "/bmodes/Test01_nonunif_blade.bmi");
   nrel = load(ctx, AB_EXAMPLES_DIR "/nrel5mw.yaml");
+  if (t01) own_mesh(ctx, t01);
   if (t01) {
     /* measured (Gauss): orders 6->24 1.2..2.6 (Timoshenko, lag modes held by the root quadrature), 1.6..1.9
        (flt); error at 12 elements <= 9.9e-4 (Timoshenko), 6.4e-3 (flt) */
