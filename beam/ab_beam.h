@@ -52,7 +52,8 @@ typedef struct ab_beam_opts {
   double span_rtol;        /* nodes / point masses may lie this fraction of the radius outside the section
                               table (rounding) before it is an error (default 1e-9, as the reader's) */
   double roundoff_warn;    /* warn (ctx warning) when the round-off bound of the lowest bending eigenvalues,
-                              eps (L / h_min)^4, exceeds this relative accuracy (default 1e-6; 0 = never) */
+                              eps (L / h_min)^4, exceeds this relative accuracy (default 1e-6; 0 = never);
+                              flt only: the Timoshenko element's factored Ke avoids it */
 } ab_beam_opts;
 
 void ab_beam_opts_default(ab_beam_opts *opts);
@@ -66,6 +67,12 @@ void ab_beam_destroy(ab_beam **beam);
 /* Assembled constrained matrices (owned by the beam). C is NULL without discrete dampers. */
 const ab_fem_matrix *ab_beam_M(const ab_beam *b);
 const ab_fem_matrix *ab_beam_Ke(const ab_beam *b);
+/* The same Ke kept as element factors (fem/factored.c; Timoshenko element, NULL for flt): applied without the
+ * cancellation of the assembled entries, for fine meshes (ab_modal_sym_set_Ke_factored). */
+const ab_fem_factored *ab_beam_Ke_factored(const ab_beam *b);
+/* eps (L / h_min)^4 (L the blade's length, h_min its shortest element): the relative round-off bound of the
+ * assembled Ke's lowest bending eigenvalues (measured errors are 10-100x below it). */
+double ab_beam_roundoff_bound(const ab_beam *b);
 const ab_fem_matrix *ab_beam_Komega(const ab_beam *b);
 const ab_fem_matrix *ab_beam_G(const ab_beam *b);
 const ab_fem_matrix *ab_beam_C(const ab_beam *b);

@@ -48,6 +48,8 @@ struct ab_beam {
   double el_xi[AB_BEAM_ELEM_MAXDOF]; /* internal DOFs: station along the element */
   ab_fem_dofmap *map;
   ab_fem_matrix *M, *Ke, *Kw, *G, *C;
+  ab_fem_factored *Kf; /* Ke as element factors (Timoshenko; NULL for flt), fem/factored.c */
+  double roundoff;     /* eps (L / h_min)^4: round-off bound of the assembled Ke's lowest bending eigenvalues */
   ab_beam_kind *kind;
   ab_beam_table table; /* the section table as the elements evaluate it (beam_impl.h) */
   double *tab_r;
@@ -492,11 +494,20 @@ static ab_status root_springs_add(ab_ctx *ctx, const ab_beam *b, const chain_pat
   int dphi = ab_fem_dofmap_reduced(b->map, root + AB_BEAM_PHI);
   int dvs = ab_fem_dofmap_reduced(b->map, root + AB_BEAM_VS);
   int dws = ab_fem_dofmap_reduced(b->map, root + AB_BEAM_WS);
-  double *vK = w->v[1];
-  if (rt->has_pitch_spring && dphi >= 0) vK[chain_slot(w, chain_find(cp, dphi, dphi))] += rt->pitch_spring;
+  double *vK = w->v[1], one = 1.0;
+  if (rt->has_pitch_spring && dphi >= 0) {
+    vK[chain_slot(w, chain_find(cp, dphi, dphi))] += rt->pitch_spring;
+    if (b->Kf) AB_TRY(ab_fem_factored_add(ctx, b->Kf, 1, &dphi, 1, &one, &rt->pitch_spring));
+  }
   if (rt->type == AB_INPUT_ROOT_HINGED) {
-    if (dws >= 0 && rt->flap_spring > 0) vK[chain_slot(w, chain_find(cp, dws, dws))] += rt->flap_spring;
-    if (dvs >= 0 && rt->lag_spring > 0) vK[chain_slot(w, chain_find(cp, dvs, dvs))] += rt->lag_spring;
+    if (dws >= 0 && rt->flap_spring > 0) {
+      vK[chain_slot(w, chain_find(cp, dws, dws))] += rt->flap_spring;
+      if (b->Kf) AB_TRY(ab_fem_factored_add(ctx, b->Kf, 1, &dws, 1, &one, &rt->flap_spring));
+    }
+    if (dvs >= 0 && rt->lag_spring > 0) {
+      vK[chain_slot(w, chain_find(cp, dvs, dvs))] += rt->lag_spring;
+      if (b->Kf) AB_TRY(ab_fem_factored_add(ctx, b->Kf, 1, &dvs, 1, &one, &rt->lag_spring));
+    }
     if (dvs >= 0 && rt->lag_damper > 0) {
       AB_TRY(ab_fem_triplet_create(ctx, ab_fem_dofmap_n_free(b->map), 1, tC));
       AB_TRY(ab_fem_triplet_add(ctx, *tC, dvs, dvs, b->model->structure.f_damping * rt->lag_damper));
@@ -612,10 +623,14 @@ ab_status ab_beam_create(ab_ctx *ctx, const ab_input_model *model, const ab_beam
     double hmin = b->node_r[1] - b->node_r[0], Lb = b->node_r[b->n_el] - b->node_r[0], est;
     for (int e = 1; e < b->n_el; e++) hmin = fmin(hmin, b->node_r[e + 1] - b->node_r[e]);
     est = DBL_EPSILON * pow(Lb / hmin, 4);
-    if (o.roundoff_warn > 0 && est > o.roundoff_warn)
+    b->roundoff = est;
+    /* the Timoshenko element keeps Ke as element factors too (ab_beam_Ke_factored), which the modal solves
+       use on such meshes (ab_modal_sym_create_beam): only flt is left with the assembled matrix's round-off */
+    if (o.roundoff_warn > 0 && est > o.roundoff_warn && b->element == AB_BEAM_FLT)
       ab_warn_set(ctx, model->mesh_loc,
                   "fine mesh (%d elements, shortest %.3g m): round-off can spoil the lowest bending frequencies "
-                  "(relative error bound eps (L/h)^4 = %.1e); 100-200 elements are accurate to about 1e-9",
+                  "of the flt element (relative error bound eps (L/h)^4 = %.1e); 100-200 elements are accurate to "
+                  "about 1e-9, or use --element timoshenko",
                   b->n_el, hmin, est);
   }
   /* ---- the section table as the elements evaluate it: every property at every quadrature point */
@@ -728,10 +743,17 @@ ab_status ab_beam_create(ab_ctx *ctx, const ab_input_model *model, const ab_beam
     AB_ALLOC(slope, 2 * nd);
     AB_ALLOC(blk, 3 * nd * nd);
   }
+  if (eo->nk > 0) AB_TRY(ab_fem_factored_create(ctx, ab_fem_dofmap_n_free(b->map), &b->Kf));
   for (int e = 0; e < b->n_el; e++) {
     if (e > 0) AB_TRY(elem_eval(ctx, b->element, &b->el[e], eo));
     assert(eo->ndof == nd);
     chain_add4(&cp, &win, nd, e, eo);
+    if (b->Kf) {
+      int idx[AB_BEAM_ELEM_MAXDOF];
+      assert(eo->nk > 0);
+      for (int k = 0; k < nd; k++) idx[k] = ab_fem_dofmap_reduced(b->map, full_dof(b, e, k));
+      AB_TRY(ab_fem_factored_add(ctx, b->Kf, nd, idx, eo->nk, eo->Gk, eo->Dk));
+    }
     for (int p = 0; p < model->n_point_masses; p++)
       if (find_element(b, model->point_masses[p].r) == e) AB_TRY(point_mass_add(ctx, b, p, A, slope, blk, &cp, &win));
     if (e == 0) AB_TRY(root_springs_add(ctx, b, &cp, &win, &tC));
@@ -768,6 +790,7 @@ void ab_beam_destroy(ab_beam **beam) {
   b = *beam;
   ab_fem_matrix_destroy(&b->M);
   ab_fem_matrix_destroy(&b->Ke);
+  ab_fem_factored_destroy(&b->Kf);
   ab_fem_matrix_destroy(&b->Kw);
   ab_fem_matrix_destroy(&b->G);
   ab_fem_matrix_destroy(&b->C);
@@ -783,6 +806,8 @@ void ab_beam_destroy(ab_beam **beam) {
 
 const ab_fem_matrix *ab_beam_M(const ab_beam *b) { return b->M; }
 const ab_fem_matrix *ab_beam_Ke(const ab_beam *b) { return b->Ke; }
+const ab_fem_factored *ab_beam_Ke_factored(const ab_beam *b) { return b ? b->Kf : NULL; }
+double ab_beam_roundoff_bound(const ab_beam *b) { return b ? b->roundoff : 0.0; }
 const ab_fem_matrix *ab_beam_Komega(const ab_beam *b) { return b->Kw; }
 const ab_fem_matrix *ab_beam_G(const ab_beam *b) { return b->G; }
 const ab_fem_matrix *ab_beam_C(const ab_beam *b) { return b->C; }

@@ -104,6 +104,10 @@ typedef struct ab_beam_elem_out {
   double Ke[AB_BEAM_ELEM_MAXDOF * AB_BEAM_ELEM_MAXDOF];
   double Kw[AB_BEAM_ELEM_MAXDOF * AB_BEAM_ELEM_MAXDOF]; /* coefficient of Omega^2 */
   double G[AB_BEAM_ELEM_MAXDOF * AB_BEAM_ELEM_MAXDOF];  /* coefficient of Omega, skew */
+  /* Ke = Gk^T Dk Gk (nk > 0): the element's deformations Gk q (nk x ndof, row-major) and their stiffness Dk
+   * (nk x nk), for the factored operator (fem/factored.c); nk = 0: no such form (flt) */
+  int nk;
+  double Gk[6 * AB_BEAM_ELEM_MAXDOF], Dk[36];
 } ab_beam_elem_out;
 
 /* Element families: same signature. Return AB_E_INPUT for non-physical sections (checked by the

@@ -506,6 +506,7 @@ ab_status ab_beam_elem_timoshenko(ab_ctx *ctx, const ab_beam_elem_in *in, ab_bea
 
   /* only the ND x ND leading parts of the matrices are used (beam_impl.h: row-major ndof x ndof) */
   out->ndof = ND;
+  out->nk = 0;
   memset(out->M, 0, ND * ND * sizeof *out->M);
   memset(out->Ke, 0, ND * ND * sizeof *out->Ke);
   memset(out->Kw, 0, ND * ND * sizeof *out->Kw);
@@ -530,6 +531,17 @@ ab_status ab_beam_elem_timoshenko(ab_ctx *ctx, const ab_beam_elem_in *in, ab_bea
     out->Ke[AB_BEAM_VS * ND + j] -= L * KB[AB_BEAM_V * ND + j];
     out->Ke[AB_BEAM_WS * ND + j] -= L * KB[AB_BEAM_W * ND + j];
   }
+  /* the same Ke as Gk^T K11 Gk, Gk = B^T: outboard minus inboard DOFs, less L times the inboard rotation in the
+     v and w rows */
+  out->nk = 6;
+  memcpy(out->Dk, K11, sizeof K11);
+  memset(out->Gk, 0, sizeof(double) * 6 * ND);
+  for (int k = 0; k < 6; k++) {
+    out->Gk[k * ND + 6 + k] = 1.0;
+    out->Gk[k * ND + k] = -1.0;
+  }
+  out->Gk[AB_BEAM_V * ND + AB_BEAM_VS] = -L;
+  out->Gk[AB_BEAM_W * ND + AB_BEAM_WS] = -L;
 
   /* one pass over the Gauss points: the section there (evaluated once, in pts_setup), its shape functions,
      and every inertial and geometric term of M, G and Kw from them */

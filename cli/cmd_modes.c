@@ -218,7 +218,7 @@ ab_status ab_cli_modes_setup(ab_ctx *ctx, const ab_input_model *model, const ab_
                                 ab_beam_G(s->beam), ab_beam_C(s->beam), &s->mo, &s->gyro));
     if (complex_shapes) AB_TRY(ab_modal_result_complex(ctx, s->res)); /* complex shapes: real and imaginary columns */
   } else {
-    AB_TRY(ab_modal_sym_create(ctx, ab_beam_M(s->beam), ab_beam_Ke(s->beam), ab_beam_Komega(s->beam), &s->mo, &s->sym));
+    AB_TRY(ab_modal_sym_create_beam(ctx, s->beam, &s->mo, &s->sym));
   }
 cleanup:
   return st;

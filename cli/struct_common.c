@@ -254,7 +254,7 @@ ab_status ab_cli_sweep(ab_ctx *ctx, const ab_cli_common *c, const ab_input_model
     }
   }
   AB_TRY(ab_modal_structural_check(ctx, m, *beam, &mo, Hc ? Hc[0] : H[0]));
-  AB_TRY(ab_modal_sym_create(ctx, ab_beam_M(*beam), ab_beam_Ke(*beam), ab_beam_Komega(*beam), &mo, &sym));
+  AB_TRY(ab_modal_sym_create_beam(ctx, *beam, &mo, &sym));
   if (c->progress) fprintf(stderr, "aeroblade: sweep of %d points, %d branches ...\n", np, swo->n_track);
   AB_TRY(ab_modal_sweep_run(ctx, sym, ab_beam_M(*beam), ab_beam_dof_kind(*beam), np, Hc ? Hc : H, Oc ? Oc : Omega, swo,
                             sw));

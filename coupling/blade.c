@@ -41,7 +41,7 @@ ab_status ab_coupling_blade_build(ab_ctx *ctx, const ab_input_model *model, cons
   if (mo.n_modes > n_dof) mo.n_modes = n_dof;
   AB_CHECK(ro.n_modes <= n_dof, AB_E_USAGE, "%d modes asked, the beam has %d DOFs", ro.n_modes, n_dof);
   AB_TRY(ab_modal_structural_check(ctx, model, b->beam, &mo, ro.H)); /* a zero-stiffness span: exit 2, not a model */
-  AB_TRY(ab_modal_sym_create(ctx, ab_beam_M(b->beam), ab_beam_Ke(b->beam), ab_beam_Komega(b->beam), &mo, &sym));
+  AB_TRY(ab_modal_sym_create_beam(ctx, b->beam, &mo, &sym));
   AB_TRY(ab_modal_result_create(ctx, n_dof, mo.n_modes, &b->modes));
   AB_TRY(ab_modal_sym_solve(ctx, sym, ro.H, ro.omega, b->modes));
   /* the blade-element stations of aero/: midpoints of equal annuli from the root offset to the tip */

@@ -115,7 +115,7 @@ ab_status ab_coupling_elastodyn_write(ab_ctx *ctx, const ab_input_model *model, 
     ab_modal_opts_default(&mo);
     mo.n_modes = o.n_modes < nd ? o.n_modes : nd;
     AB_TRY(ab_modal_structural_check(ctx, model, beam, &mo, H));
-    AB_TRY(ab_modal_sym_create(ctx, ab_beam_M(beam), ab_beam_Ke(beam), ab_beam_Komega(beam), &mo, &sym));
+    AB_TRY(ab_modal_sym_create_beam(ctx, beam, &mo, &sym));
     AB_TRY(ab_modal_result_create(ctx, nd, mo.n_modes, &res));
     AB_TRY(ab_modal_sym_solve(ctx, sym, H, o.omega, res));
     AB_TRY(ab_modal_classify(ctx, res, ab_beam_M(beam), ab_beam_dof_kind(beam)));

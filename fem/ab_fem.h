@@ -106,6 +106,23 @@ void ab_fem_matrix_scale(ab_fem_matrix *A, double s);
 ab_status ab_fem_matrix_write_mm(ab_ctx *ctx, const ab_fem_matrix *A, const char *path, const char *comment);
 
 /* ---- linear combinations on a fixed pattern ---------------------------------------------------- */
+/* ---- Factored symmetric operator A = sum_e G_e^T D_e G_e (fem/factored.c): an element stiffness kept as its
+ * deformation map G_e (k x nd on nd global indices; negative indices are eliminated DOFs, dropped) and its
+ * deformation stiffness D_e (k x k, row-major, k <= AB_FEM_FACTORED_KMAX). Applied without forming the sum, so
+ * the cancellation of large assembled entries on smooth fields does not happen (see the file header). */
+#define AB_FEM_FACTORED_KMAX 16
+typedef struct ab_fem_factored ab_fem_factored;
+ab_status ab_fem_factored_create(ab_ctx *ctx, int n, ab_fem_factored **F);
+void ab_fem_factored_destroy(ab_fem_factored **F);
+/* append one block (G copied by its non-zeros, D copied) */
+ab_status ab_fem_factored_add(ab_ctx *ctx, ab_fem_factored *F, int nd, const int *idx, int k, const double *G,
+                              const double *D);
+int ab_fem_factored_n(const ab_fem_factored *F);
+/* y = alpha A x + beta y */
+void ab_fem_factored_mult(const ab_fem_factored *F, double alpha, const double *x, double beta, double *y);
+/* x^T A x = sum_e (G_e x)^T D_e (G_e x) */
+double ab_fem_factored_energy(const ab_fem_factored *F, const double *x);
+
 typedef struct ab_fem_lincomb ab_fem_lincomb;
 
 /* Set up out = sum_k c_k A_k for nterms matrices of the same size (pattern = union). */

@@ -40,6 +40,9 @@ typedef struct ab_modal_opts {
   double shift_growth; /* default 10 */
   int max_shift_tries; /* default 20 (numeric factorisations after sigma = 0) */
   double sym_tol;      /* default 1e-10: M, Ke, Komega must satisfy max |A - A^T| <= sym_tol max |A| */
+  int refine_max; /* default 50: conjugate-gradient steps per solve with a factored Ke (ab_modal_sym_set_Ke_factored) */
+  double refine_above; /* default 1e-7: ab_modal_sym_create_beam uses the factored Ke when eps (L/h_min)^4 exceeds it
+                          (about 150 uniform elements; below, the assembled Ke is accurate to ~1e-9) */
 } ab_modal_opts;
 
 void ab_modal_opts_default(ab_modal_opts *opts);
@@ -49,6 +52,7 @@ typedef struct ab_modal_stats {
   int n_op;       /* operator applications (solves) */
   int n_converged;
   int n_factor; /* numeric factorisations (shift retries included) */
+  int n_refine; /* conjugate-gradient steps of the refined solves (factored Ke), all solves together */
   double sigma; /* shift used */
   double seconds_factor, seconds_eigen;
 } ab_modal_stats;
@@ -95,6 +99,15 @@ ab_status ab_modal_sym_create(ab_ctx *ctx, const ab_fem_matrix *M, const ab_fem_
 void ab_modal_sym_destroy(ab_modal_sym **s);
 /* Solve at (H, Omega [rad/s]) into res (created with n_max >= opts->n_modes). No re-analysis. */
 ab_status ab_modal_sym_solve(ab_ctx *ctx, ab_modal_sym *s, double H, double Omega, ab_modal_result *res);
+/* Give the solver Ke also as element factors (ab_beam_Ke_factored; same matrix as the Ke of create, referenced:
+ * must outlive the solver). Each shift-invert solve (ARPACK path) is then refined by conjugate gradients on
+ * H Kf + Omega^2 Komega - sigma M, preconditioned by the assembled factor, so the lowest frequencies of very fine
+ * meshes keep their digits (the assembled Ke loses eps (L/h)^4, the factors eps (L/h)^2). NULL switches it off.
+ * AB_E_USAGE on a size mismatch, AB_E_NOMEM. */
+ab_status ab_modal_sym_set_Ke_factored(ab_ctx *ctx, ab_modal_sym *s, const ab_fem_factored *Kf);
+/* ab_modal_sym_create on a blade's M, Ke, Komega, with its factored Ke (ab_beam_Ke_factored) set when the
+ * assembled Ke's round-off bound (ab_beam_roundoff_bound) exceeds opts->refine_above. */
+ab_status ab_modal_sym_create_beam(ab_ctx *ctx, const ab_beam *beam, const ab_modal_opts *opts, ab_modal_sym **s);
 
 /* One-shot convenience: generalized problem K x = lambda M x (K, M symmetric). */
 ab_status ab_modal_solve(ab_ctx *ctx, const ab_fem_matrix *K, const ab_fem_matrix *M, const ab_modal_opts *opts,

@@ -45,6 +45,10 @@ ab_status ab_modal_zero_modes(ab_ctx *ctx, const ab_input_model *model, const ab
     if (mii > 0) sref = fmax(sref, fabs(kii) / mii);
   }
   AB_TRY(negative_modes(ctx, res, H, omega, sref));
+  /* solves refined on the factored Ke (stats.n_refine > 0) resolve the lowest eigenvalues to eps (L/h)^2 of the
+     assembled scale instead of eps (L/h)^4 (fem/factored.c), so their rounding floor is (h/L)^2 lower */
+  if (res->stats.n_refine > 0 && ab_beam_roundoff_bound(beam) > 0)
+    sref *= sqrt(2.220446049250313e-16 / ab_beam_roundoff_bound(beam));
   for (int k = 0; k < res->n; k++) {
     if (!(fabs(res->omega2[k]) <= 10 * 2.220446049250313e-16 * sref)) continue;
     if (model->root.type == AB_INPUT_ROOT_CLAMPED) {
@@ -76,8 +80,7 @@ ab_status ab_modal_structural_check(ab_ctx *ctx, const ab_input_model *model, co
   if (model->root.type != AB_INPUT_ROOT_CLAMPED) return AB_OK;
   if (ab_ctx_create(&scratch) != AB_OK) goto cleanup;
   if (ab_modal_result_create(scratch, ab_beam_n_dof(beam), mo->n_modes, &res) != AB_OK) goto cleanup;
-  if (ab_modal_sym_create(scratch, ab_beam_M(beam), ab_beam_Ke(beam), ab_beam_Komega(beam), mo, &sym) != AB_OK)
-    goto cleanup;
+  if (ab_modal_sym_create_beam(scratch, beam, mo, &sym) != AB_OK) goto cleanup;
   if (ab_modal_sym_solve(scratch, sym, H, 0.0, res) != AB_OK) goto cleanup;
   if (ab_modal_classify(scratch, res, ab_beam_M(beam), ab_beam_dof_kind(beam)) != AB_OK) goto cleanup;
   st = ab_modal_zero_modes(ctx, model, beam, res, H, 0.0);
@@ -101,7 +104,7 @@ ab_status ab_modal_static_check(ab_ctx *ctx, const ab_beam *beam, const ab_modal
   if (omega == 0.0) return AB_OK;
   if (ab_ctx_create(&scratch) != AB_OK) goto cleanup;
   if (ab_modal_result_create(scratch, ab_beam_n_dof(beam), mo->n_modes, &res) != AB_OK) goto cleanup;
-  if (ab_modal_sym_create(scratch, Mm, Ke, Kw, mo, &sym) != AB_OK) goto cleanup;
+  if (ab_modal_sym_create_beam(scratch, beam, mo, &sym) != AB_OK) goto cleanup;
   if (ab_modal_sym_solve(scratch, sym, H, omega, res) != AB_OK) goto cleanup;
   if (ab_modal_classify(scratch, res, Mm, ab_beam_dof_kind(beam)) != AB_OK) goto cleanup;
   for (int i = 0; i < ab_beam_n_dof(beam); i++) {

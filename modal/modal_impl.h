@@ -31,6 +31,11 @@ struct ab_modal_sym {
   int *select;
   /* residual workspace (K X, M X) of the dense path; the ARPACK path uses V once dseupd is done */
   double *Kx;
+  /* Ke as element factors (ab_modal_sym_set_Ke_factored; referenced, NULL without): every shift-invert solve is
+   * refined by preconditioned conjugate gradients on the factored operator, the assembled factor the
+   * preconditioner; workspace 5 n (r, z, p, q, right-hand side) */
+  const ab_fem_factored *Kf;
+  double *pcg;
   /* dense path */
   double *Kd, *Md, *w, *work;
   int *iwork, lwork, liwork;

@@ -46,6 +46,8 @@ void ab_modal_opts_default(ab_modal_opts *o) {
   o->shift_growth = 10.0;
   o->max_shift_tries = 20;
   o->sym_tol = 1e-10;
+  o->refine_max = 50;
+  o->refine_above = 1e-7;
 }
 
 /* ---- results ----------------------------------------------------------------------------------- */
@@ -163,6 +165,7 @@ void ab_modal_sym_destroy(ab_modal_sym **s) {
   ab_free(p->d);
   ab_free(p->select);
   ab_free(p->Kx);
+  ab_free(p->pcg);
   ab_free(p->Kd);
   ab_free(p->Md);
   ab_free(p->w);
@@ -615,6 +618,78 @@ static const char *arpack_info_text(int info) {
   }
 }
 
+ab_status ab_modal_sym_set_Ke_factored(ab_ctx *ctx, ab_modal_sym *s, const ab_fem_factored *Kf) {
+  ab_status st = AB_OK;
+  AB_CHECK(s != NULL, AB_E_USAGE, "ab_modal_sym_set_Ke_factored: solver is NULL");
+  AB_CHECK(!Kf || ab_fem_factored_n(Kf) == s->n, AB_E_USAGE,
+           "ab_modal_sym_set_Ke_factored: factored Ke has %d DOFs, the solver %d", ab_fem_factored_n(Kf), s->n);
+  if (Kf && !s->pcg) AB_ALLOC(s->pcg, 5 * (size_t)s->n);
+  s->Kf = Kf;
+cleanup:
+  return st;
+}
+
+ab_status ab_modal_sym_create_beam(ab_ctx *ctx, const ab_beam *beam, const ab_modal_opts *opts, ab_modal_sym **s) {
+  ab_status st = AB_OK;
+  ab_modal_opts d;
+  AB_CHECK(beam != NULL && s != NULL, AB_E_USAGE, "ab_modal_sym_create_beam: bad arguments");
+  if (!opts) ab_modal_opts_default(&d), opts = &d;
+  AB_TRY(ab_modal_sym_create(ctx, ab_beam_M(beam), ab_beam_Ke(beam), ab_beam_Komega(beam), opts, s));
+  if (ab_beam_Ke_factored(beam) && ab_beam_roundoff_bound(beam) > opts->refine_above)
+    AB_TRY(ab_modal_sym_set_Ke_factored(ctx, *s, ab_beam_Ke_factored(beam)));
+cleanup:
+  return st;
+}
+
+/* y = (H Kf + Om2 Komega - sigma M) x with the factored Ke */
+static void apply_accurate(const ab_modal_sym *s, double H, double Om2, double sigma, const double *x, double *y) {
+  ab_fem_factored_mult(s->Kf, H, x, 0.0, y);
+  if (s->Komega && Om2 != 0.0) ab_fem_matrix_mult_transpose(s->Komega, Om2, x, 1.0, y);
+  if (sigma != 0.0) ab_fem_matrix_mult_transpose(s->M, -sigma, x, 1.0, y);
+}
+
+static double dot(int n, const double *a, const double *b) {
+  double v = 0.0;
+  for (int i = 0; i < n; i++) v += a[i] * b[i];
+  return v;
+}
+
+/* Refine y ~ A^{-1} b (y from the assembled factor) by preconditioned conjugate gradients on the factored A, the
+ * assembled factor the preconditioner (A symmetric positive definite: the factor exists). Stops when a step no
+ * longer changes y at working precision, at refine_max steps, or on a breakdown (keeps the last iterate). */
+static ab_status refine_solve(ab_ctx *ctx, ab_modal_sym *s, double H, double Om2, double sigma, const double *b, double *y,
+                              ab_modal_result *res) {
+  ab_status st = AB_OK;
+  const int n = s->n;
+  double *r = s->pcg, *z = r + n, *p = z + n, *q = p + n, rz;
+  apply_accurate(s, H, Om2, sigma, y, q);
+  for (int i = 0; i < n; i++) r[i] = b[i] - q[i];
+  AB_TRY(ab_fem_chol_solve(ctx, s->chol, r, z));
+  memcpy(p, z, sizeof *p * (size_t)n);
+  rz = dot(n, r, z);
+  for (int it = 0; it < s->opts.refine_max && rz > 0; it++) {
+    double pq, a, ny, np, rz1;
+    apply_accurate(s, H, Om2, sigma, p, q);
+    pq = dot(n, p, q);
+    if (!(pq > 0)) break;
+    a = rz / pq;
+    for (int i = 0; i < n; i++) {
+      y[i] += a * p[i];
+      r[i] -= a * q[i];
+    }
+    res->stats.n_refine++;
+    ny = sqrt(dot(n, y, y));
+    np = fabs(a) * sqrt(dot(n, p, p));
+    if (np <= 4 * 2.220446049250313e-16 * ny) break;
+    AB_TRY(ab_fem_chol_solve(ctx, s->chol, r, z));
+    rz1 = dot(n, r, z);
+    for (int i = 0; i < n; i++) p[i] = z[i] + (rz1 / rz) * p[i];
+    rz = rz1;
+  }
+cleanup:
+  return st;
+}
+
 static ab_status solve_arpack(ab_ctx *ctx, ab_modal_sym *s, double H, double Om2, ab_modal_result *res) {
   ab_status st = AB_OK;
   a_int ido = 0, info = 1, iparam[11], ipntr[14];
@@ -639,7 +714,13 @@ static ab_status solve_arpack(ab_ctx *ctx, ab_modal_sym *s, double H, double Om2
         ab_fem_matrix_mult_transpose(s->M, 1.0, x, 0.0, y);
         Mx = y;
       }
-      AB_TRY(ab_fem_chol_solve(ctx, s->chol, Mx, y));
+      if (s->Kf) { /* the right-hand side kept for the refinement */
+        double *bb = s->pcg + 4 * (size_t)n;
+        memcpy(bb, Mx, sizeof *bb * (size_t)n);
+        AB_TRY(ab_fem_chol_solve(ctx, s->chol, bb, y));
+        AB_TRY(refine_solve(ctx, s, H, Om2, res->stats.sigma, bb, y, res));
+      } else
+        AB_TRY(ab_fem_chol_solve(ctx, s->chol, Mx, y));
       res->stats.n_op++;
     } else if (ido == 2) {
       ab_fem_matrix_mult_transpose(s->M, 1.0, s->workd + ipntr[0] - 1, 0.0, s->workd + ipntr[1] - 1);

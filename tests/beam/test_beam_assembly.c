@@ -505,13 +505,20 @@ static void test_errors(ab_ctx *ctx) {
                   "20 elements: no warning");
     ab_beam_destroy(&b);
     o.n_elements = 400; /* eps 400^4 = 5.7e-6 */
+    AB_TEST_CHECK(ab_beam_create(ctx, &f.m, &o, &b) == AB_OK && ab_ctx_warning_count(ctx) == 0 &&
+                      ab_beam_Ke_factored(b) != NULL && fabs(ab_beam_roundoff_bound(b) / 5.7e-6 - 1) < 1e-2,
+                  "400 Timoshenko elements: factored Ke, round-off bound %.2e, no warning", ab_beam_roundoff_bound(b));
+    ab_beam_destroy(&b);
+    o.element = AB_BEAM_FLT; /* no factored form: warned */
     AB_TEST_CHECK(
-        ab_beam_create(ctx, &f.m, &o, &b) == AB_OK && ab_ctx_warning_count(ctx) == 1 &&
+        ab_beam_create(ctx, &f.m, &o, &b) == AB_OK && ab_ctx_warning_count(ctx) == 1 && !ab_beam_Ke_factored(b) &&
             strstr(ab_ctx_warning_get(ctx, 0)->msg,
                    "fine mesh (400 elements, shortest 0.025 m): round-off can spoil the lowest bending frequencies "
-                   "(relative error bound eps (L/h)^4 = 5.7e-06)") != NULL,
-        "400 elements: round-off warning (%s)", ab_ctx_warning_count(ctx) ? ab_ctx_warning_get(ctx, 0)->msg : "none");
+                   "of the flt element (relative error bound eps (L/h)^4 = 5.7e-06)") != NULL,
+        "400 flt elements: round-off warning (%s)",
+        ab_ctx_warning_count(ctx) ? ab_ctx_warning_get(ctx, 0)->msg : "none");
     ab_beam_destroy(&b);
+    o.element = AB_BEAM_TIMOSHENKO;
     o.roundoff_warn = -1;
     ab_ctx_clear(ctx);
     AB_TEST_CHECK(

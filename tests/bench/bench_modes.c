@@ -113,7 +113,7 @@ int main(int argc, char **argv) {
     c1 = cpu();
     f1 = minflt();
     user_sys(&u1, &k1);
-    if (ab_modal_sym_create(ctx, ab_beam_M(b), ab_beam_Ke(b), ab_beam_Komega(b), &mo, &s) != AB_OK ||
+    if (ab_modal_sym_create_beam(ctx, b, &mo, &s) != AB_OK ||
         ab_modal_result_create(ctx, ab_beam_n_dof(b), 10, &r) != AB_OK ||
         ab_modal_sym_solve(ctx, s, 1.0, 0.0, r) != AB_OK) {
       for (int i = 0; i < ab_ctx_error_count(ctx); i++) printf("error: %s\n", ab_ctx_error_get(ctx, i)->msg);
