@@ -90,6 +90,8 @@ static double diag_scale(const ab_fem_matrix *A, const ab_fem_matrix *M) {
 typedef struct rbasis {
   int n, p, pmax, nsolve;
   const ab_fem_matrix *M, *Ke, *Kw;
+  const ab_fem_factored *Kf; /* the solver's factored Ke (NULL: the assembled one): products on the operator its
+                                full solves refine on */
   const ab_beam_kind *kind;
   double *V, *KeV, *KwV, *MV;    /* n x pmax */
   double *Ker, *Kwr;             /* pmax x pmax (leading dimension pmax) */
@@ -149,6 +151,7 @@ static ab_status rbasis_init(ab_ctx *ctx, rbasis *b, const ab_modal_sym *s, cons
   b->n = s->n;
   b->M = s->M;
   b->Ke = s->Ke;
+  b->Kf = s->Kf;
   b->Kw = s->Komega;
   b->kind = kind;
   b->nsolve = nsolve;
@@ -275,7 +278,10 @@ static void rbasis_add(rbasis *b, const double *X, int k) {
       v[i] /= nrm;
       mv[i] /= nrm;
     }
-    ab_fem_matrix_mult_transpose(b->Ke, 1.0, v, 0.0, kev);
+    if (b->Kf)
+      ab_fem_factored_mult(b->Kf, 1.0, v, 0.0, kev);
+    else
+      ab_fem_matrix_mult_transpose(b->Ke, 1.0, v, 0.0, kev);
     if (b->Kw)
       ab_fem_matrix_mult_transpose(b->Kw, 1.0, v, 0.0, kwv);
     else
@@ -314,7 +320,10 @@ static ab_status rbasis_enrich(ab_ctx *ctx, rbasis *b, ab_modal_sym *s, const do
   if (k > b->nsolve) k = b->nsolve;
   for (int j = 0; j < k; j++) {
     const double *x = X + (size_t)j * n;
-    ab_fem_matrix_mult_transpose(b->Ke, dH, x, 0.0, b->tmp);
+    if (b->Kf)
+      ab_fem_factored_mult(b->Kf, dH, x, 0.0, b->tmp);
+    else
+      ab_fem_matrix_mult_transpose(b->Ke, dH, x, 0.0, b->tmp);
     if (b->Kw) ab_fem_matrix_mult_transpose(b->Kw, dW, x, 1.0, b->tmp);
     AB_TRY(ab_fem_chol_solve(ctx, s->chol, b->tmp, b->D + (size_t)j * n));
   }
