@@ -36,6 +36,7 @@ struct ab_modal_sym {
    * preconditioner; workspace 5 n (r, z, p, q, right-hand side) */
   const ab_fem_factored *Kf;
   double *pcg;
+  int skip_zero; /* refined solves: sigma = 0 factorised but K is (near-)singular; the solve is redone below 0 */
   /* dense path */
   double *Kd, *Md, *w, *work;
   int *iwork, lwork, liwork;

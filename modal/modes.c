@@ -541,7 +541,7 @@ static ab_status factor_shifted(ab_ctx *ctx, ab_modal_sym *s, double H, double O
   ab_status fst = AB_OK;
   if (s->opts.auto_shift) {
     if (s->warm_sigma > 0) cand[nc++] = s->warm_sigma; /* clustered spectrum at the previous solve */
-    cand[nc++] = 0.0;
+    if (!s->skip_zero) cand[nc++] = 0.0;
     if (s->last_sigma < 0) cand[nc++] = s->last_sigma; /* singular / indefinite at the previous solve */
     tries = nc + s->opts.max_shift_tries;
   } else {
@@ -655,8 +655,11 @@ static double dot(int n, const double *a, const double *b) {
 }
 
 /* Refine y ~ A^{-1} b (y from the assembled factor) by preconditioned conjugate gradients on the factored A, the
- * assembled factor the preconditioner (A symmetric positive definite: the factor exists). Stops when a step no
- * longer changes y at working precision, at refine_max steps, or on a breakdown (keeps the last iterate). */
+ * assembled factor the preconditioner (A symmetric positive definite: the factor exists). r^T F^{-1} r estimates the
+ * squared A-norm of the error and b^T y = y^T A y the solution's: the energy norm weighs every mode by its
+ * eigenvalue, so near-rigid components (a hinged blade under a small negative shift), which dominate |y|, do not
+ * hide the elastic ones. Stops at a relative energy error of 4 eps, when it stagnates (no halving in 5 steps: the
+ * operator's own rounding), at refine_max steps, or on a breakdown (keeps the last iterate). */
 static ab_status refine_solve(ab_ctx *ctx, ab_modal_sym *s, double H, double Om2, double sigma, const double *b, double *y,
                               ab_modal_result *res) {
   ab_status st = AB_OK;
@@ -667,24 +670,31 @@ static ab_status refine_solve(ab_ctx *ctx, ab_modal_sym *s, double H, double Om2
   AB_TRY(ab_fem_chol_solve(ctx, s->chol, r, z));
   memcpy(p, z, sizeof *p * (size_t)n);
   rz = dot(n, r, z);
-  for (int it = 0; it < s->opts.refine_max && rz > 0; it++) {
-    double pq, a, ny, np, rz1;
-    apply_accurate(s, H, Om2, sigma, p, q);
-    pq = dot(n, p, q);
-    if (!(pq > 0)) break;
-    a = rz / pq;
-    for (int i = 0; i < n; i++) {
-      y[i] += a * p[i];
-      r[i] -= a * q[i];
+  {
+    const double tol2 = 16 * 2.220446049250313e-16 * 2.220446049250313e-16;
+    double best = rz;
+    int since = 0;
+    for (int it = 0; it < s->opts.refine_max && rz > tol2 * fabs(dot(n, b, y)); it++) {
+      double pq, a, rz1;
+      apply_accurate(s, H, Om2, sigma, p, q);
+      pq = dot(n, p, q);
+      if (!(pq > 0)) break;
+      a = rz / pq;
+      for (int i = 0; i < n; i++) {
+        y[i] += a * p[i];
+        r[i] -= a * q[i];
+      }
+      res->stats.n_refine++;
+      AB_TRY(ab_fem_chol_solve(ctx, s->chol, r, z));
+      rz1 = dot(n, r, z);
+      if (!(rz1 > 0)) break;
+      if (rz1 < 0.5 * best)
+        best = rz1, since = 0;
+      else if (++since >= 5)
+        break;
+      for (int i = 0; i < n; i++) p[i] = z[i] + (rz1 / rz) * p[i];
+      rz = rz1;
     }
-    res->stats.n_refine++;
-    ny = sqrt(dot(n, y, y));
-    np = fabs(a) * sqrt(dot(n, p, p));
-    if (np <= 4 * 2.220446049250313e-16 * ny) break;
-    AB_TRY(ab_fem_chol_solve(ctx, s->chol, r, z));
-    rz1 = dot(n, r, z);
-    for (int i = 0; i < n; i++) p[i] = z[i] + (rz1 / rz) * p[i];
-    rz = rz1;
   }
 cleanup:
   return st;
@@ -777,10 +787,26 @@ ab_status ab_modal_sym_solve(ab_ctx *ctx, ab_modal_sym *s, double H, double Omeg
            H, Omega);
   memset(&res->stats, 0, sizeof res->stats);
   res->n = 0;
+  s->skip_zero = 0;
   if (s->dense)
     AB_TRY(solve_dense(ctx, s, eval_A(s, H, Omega * Omega, 0.0), res));
-  else
+  else {
     AB_TRY(solve_arpack(ctx, s, H, Omega * Omega, res));
+    /* A refined solve needs K - sigma M well away from singular: on a fine mesh the assembled factor exists at
+       sigma = 0 even for a singular K (a hinged blade at rest), where the refinement has no solution to converge
+       to. A lowest eigenvalue 1e-10 below the highest wanted one is such a K: solved again below 0. */
+    if (s->Kf && s->opts.auto_shift && res->stats.sigma == 0.0 && res->n > 1 &&
+        fabs(res->omega2[0]) <= 1e-10 * fabs(res->omega2[res->n - 1])) {
+      ab_modal_stats first = res->stats;
+      s->skip_zero = 1;
+      memset(&res->stats, 0, sizeof res->stats);
+      res->n = 0;
+      AB_TRY(solve_arpack(ctx, s, H, Omega * Omega, res));
+      res->stats.n_factor += first.n_factor;
+      res->stats.n_op += first.n_op;
+      res->stats.n_refine += first.n_refine;
+    }
+  }
 cleanup:
   return st;
 }

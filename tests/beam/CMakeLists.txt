@@ -7,4 +7,4 @@ ab_test(test_beam_gauss SOURCES test_beam_gauss.c LIBS ab_modal ab_beam ab_input
 ab_test(test_beam_elemref SOURCES test_beam_elemref.c LIBS ab_beam)
 ab_test(test_beam_refaxis SOURCES test_beam_refaxis.c LIBS ab_modal ab_beam ab::lapacke)
 ab_test(test_beam_cgoffset SOURCES test_beam_cgoffset.c LIBS ab_modal ab_beam ab_input ab::lapacke)
-ab_test(test_beam_finemesh SOURCES test_beam_finemesh.c LIBS ab_modal ab_beam ab::lapacke)
+ab_test(test_beam_finemesh SOURCES test_beam_finemesh.c LIBS ab_modal ab_beam ab_input ab::lapacke)

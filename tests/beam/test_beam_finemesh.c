@@ -51,6 +51,52 @@ done:
   return rc;
 }
 
+/* The articulated example (examples/articulated.yaml: hinged, pitch spring, no hinge springs) at rest: two rigid
+ * modes (K singular), so the refined solve must not stay at sigma = 0, where the assembled factor of a fine mesh
+ * exists by round-off (it did: 2F 2 % off at 3,000 elements). Elastic modes at 3,000 elements against 300 (shear-rigid
+ * bending, O(h^4): 300 elements converged to ~1e-10); the rigid modes reported as zero (warnings, no error). */
+static void hinged_at_rest(ab_ctx *ctx) {
+  const int nels[2] = {300, 3000};
+  double om[2][NM];
+  int nwarn[2] = {0, 0};
+  ab_input_model *m = NULL;
+  ab_ctx_clear(ctx);
+  AB_TEST_CHECK(ab_input_model_read(ctx, AB_EXAMPLES_DIR "/articulated.yaml", &m) == AB_OK, "articulated.yaml read");
+  if (!m) return;
+  m->rotor.omega = 0.0;
+  for (int i = 0; i < 2; i++) {
+    ab_beam_opts o;
+    ab_modal_opts mo;
+    ab_beam *b = NULL;
+    ab_modal_sym *s = NULL;
+    ab_modal_result *res = NULL;
+    ab_beam_opts_default(&o);
+    o.n_elements = nels[i];
+    ab_modal_opts_default(&mo);
+    mo.n_modes = NM;
+    ab_ctx_clear(ctx);
+    AB_TEST_CHECK(ab_beam_create(ctx, m, &o, &b) == AB_OK && ab_modal_sym_create_beam(ctx, b, &mo, &s) == AB_OK &&
+                      ab_modal_result_create(ctx, ab_beam_n_dof(b), NM, &res) == AB_OK &&
+                      ab_modal_sym_solve(ctx, s, 1.0, 0.0, res) == AB_OK &&
+                      ab_modal_classify(ctx, res, ab_beam_M(b), ab_beam_dof_kind(b)) == AB_OK &&
+                      ab_modal_zero_modes(ctx, m, b, res, 1.0, 0.0) == AB_OK,
+                  "articulated at rest, %d elements: solved and checked", nels[i]);
+    for (int k = 0; k < NM; k++) om[i][k] = res ? res->omega[k] : NAN;
+    nwarn[i] = ab_ctx_warning_count(ctx);
+    ab_modal_result_destroy(&res);
+    ab_modal_sym_destroy(&s);
+    ab_beam_destroy(&b);
+  }
+  printf("articulated blade at rest, rad/s: 300 el. %.3e %.3e %.10f %.10f, 3,000 el. %.3e %.3e %.10f %.10f\n", om[0][0],
+         om[0][1], om[0][2], om[0][3], om[1][0], om[1][1], om[1][2], om[1][3]);
+  AB_TEST_CHECK(nwarn[0] == 2 && nwarn[1] == 2, "two rigid modes reported as zero (%d, %d warnings)", nwarn[0],
+                nwarn[1]);
+  for (int k = 2; k < NM; k++)
+    AB_TEST_REL(om[1][k], om[0][k], 1e-6, "articulated at rest: 3,000 vs 300 elements, elastic mode"); /* issue 15 */
+  ab_input_model_destroy(&m);
+  ab_ctx_clear(ctx);
+}
+
 int main(void) {
   ab_ctx *ctx = NULL;
   double f1[NM], f10[NM], fa[NM], worst = 0;
@@ -82,6 +128,7 @@ int main(void) {
   printf("  assembled Ke only: structural check %s\n", ab_status_name(ca));
   AB_TEST_CHECK(ca != AB_OK || fabs(fa[0] / f1[0] - 1) > 1e-5, "the assembled Ke alone loses the digits (%.2e)",
                 fabs(fa[0] / f1[0] - 1));
+  hinged_at_rest(ctx);
   ab_ctx_destroy(&ctx);
   return ab_test_summary();
 }
