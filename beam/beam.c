@@ -26,8 +26,9 @@
  * root is rigid: it only enters through the radii. Node DOFs that no element uses are eliminated too.
  * Conditioning: the DOFs are physical (rotations in rad, not scaled). Cholesky (CHOLMOD) and the
  * shift-invert Lanczos are invariant to a diagonal scaling of the DOFs up to round-off (van der Sluis), so
- * scaling rotations by the element length changes no digit of the eigenvalues; the loss on very fine
- * meshes (see tests/bench) comes from cond(K) ~ (L/h)^4 of the bending operator and is reported there.
+ * scaling rotations by the element length changes no digit of the eigenvalues. The assembled Ke's entries lose
+ * eps (L/h)^4 of the lowest bending energies on very fine meshes; the Timoshenko element therefore also keeps Ke
+ * as element factors (b->Kf, fem/factored.c), which modal/ refines its solves on (beam/README.md).
  */
 #include <assert.h>
 #include <float.h>

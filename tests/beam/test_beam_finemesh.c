@@ -53,8 +53,9 @@ done:
 
 /* The articulated example (examples/articulated.yaml: hinged, pitch spring, no hinge springs) at rest: two rigid
  * modes (K singular), so the refined solve must not stay at sigma = 0, where the assembled factor of a fine mesh
- * exists by round-off (it did: 2F 2 % off at 3,000 elements). Elastic modes at 3,000 elements against 300 (shear-rigid
- * bending, O(h^4): 300 elements converged to ~1e-10); the rigid modes reported as zero (warnings, no error). */
+ * exists by round-off (staying there puts 2F 2 % off at 3,000 elements). Elastic modes at 3,000 elements against 300
+ * (shear-rigid bending, O(h^4): 300 elements converged to ~1e-10); the rigid modes reported as zero (warnings, no
+ * error). */
 static void hinged_at_rest(ab_ctx *ctx) {
   const int nels[2] = {300, 3000};
   double om[2][NM];

@@ -341,8 +341,8 @@ int main(void) {
   /* 3. Rotating with the centre-of-mass offset (issue 3 acceptance 0.3 %, issue 15: one answer). Both elements
    *    expand the section rotation as the Hodges-Dowell lag-flap-twist sequence (docs/theory.md, "Centrifugal
    *    c.g.-offset couplings"), so they share the centrifugal potential with its full coupling
-   *    m Omega^2 r e_g (w' cos - v' sin) phi; measured 7e-7 (with the rotation vector in the Timoshenko element,
-   *    half that coupling, it was 6e-4). */
+   *    m Omega^2 r e_g (w' cos - v' sin) phi; measured 7e-7 (a rotation-vector expansion in one element, half that
+   *    coupling, would leave 6e-4). */
   twisted_model(&c, 80, 0.0);
   compare_converged(ctx, "twisted offset blade", &c, 80, 40.0, 1e-5);
   twisted_model(&c, 80, 3 * AB_DEG);
