@@ -98,6 +98,29 @@ static void hinged_at_rest(ab_ctx *ctx) {
   ab_ctx_clear(ctx);
 }
 
+/* The same through the program (`aeroblade modes` on BModes's wright_uniform.bmi, the same beam): exit 0, no
+ * singular verdict, 1F equal to the library's 1,000-element value om1 to 1e-6. */
+static void through_cli(double om1) {
+  char cmd[2048], buf[65536];
+  const char *p;
+  size_t n;
+  int rc;
+  FILE *f;
+  snprintf(cmd, sizeof cmd,
+           "'%s' modes '%s/bmodes/wright_uniform.bmi' --elements 10000 --rpm 57.29577951308232 --modes 2 --json "
+           ">finemesh_cli.json 2>finemesh_cli.err",
+           AB_CLI, AB_REFERENCE_DIR);
+  rc = system(cmd);
+  AB_TEST_CHECK(rc == 0, "aeroblade modes, 10,000 elements: exit 0 (got %d)", rc);
+  f = fopen("finemesh_cli.json", "r");
+  n = f ? fread(buf, 1, sizeof buf - 1, f) : 0;
+  if (f) fclose(f);
+  buf[n] = '\0';
+  p = strstr(buf, "\"omega\":");
+  AB_TEST_CHECK(p != NULL, "aeroblade modes --json: an omega");
+  if (p) AB_TEST_REL(strtod(p + 8, NULL), om1, 1e-6, "aeroblade modes, 10,000 elements: 1F vs 1,000 (library)");
+}
+
 int main(void) {
   ab_ctx *ctx = NULL;
   double f1[NM], f10[NM], fa[NM], worst = 0;
@@ -129,6 +152,7 @@ int main(void) {
   printf("  assembled Ke only: structural check %s\n", ab_status_name(ca));
   AB_TEST_CHECK(ca != AB_OK || fabs(fa[0] / f1[0] - 1) > 1e-5, "the assembled Ke alone loses the digits (%.2e)",
                 fabs(fa[0] / f1[0] - 1));
+  through_cli(f1[0]);
   hinged_at_rest(ctx);
   ab_ctx_destroy(&ctx);
   return ab_test_summary();
