@@ -46,6 +46,8 @@ void ab_modal_opts_default(ab_modal_opts *o) {
   o->shift_growth = 10.0;
   o->max_shift_tries = 20;
   o->sym_tol = 1e-10;
+  o->refine_max = 50;
+  o->refine_above = 1e-7;
 }
 
 /* ---- results ----------------------------------------------------------------------------------- */
@@ -163,6 +165,7 @@ void ab_modal_sym_destroy(ab_modal_sym **s) {
   ab_free(p->d);
   ab_free(p->select);
   ab_free(p->Kx);
+  ab_free(p->pcg);
   ab_free(p->Kd);
   ab_free(p->Md);
   ab_free(p->w);
@@ -538,7 +541,7 @@ static ab_status factor_shifted(ab_ctx *ctx, ab_modal_sym *s, double H, double O
   ab_status fst = AB_OK;
   if (s->opts.auto_shift) {
     if (s->warm_sigma > 0) cand[nc++] = s->warm_sigma; /* clustered spectrum at the previous solve */
-    cand[nc++] = 0.0;
+    if (!s->skip_zero) cand[nc++] = 0.0;
     if (s->last_sigma < 0) cand[nc++] = s->last_sigma; /* singular / indefinite at the previous solve */
     tries = nc + s->opts.max_shift_tries;
   } else {
@@ -615,6 +618,88 @@ static const char *arpack_info_text(int info) {
   }
 }
 
+ab_status ab_modal_sym_set_Ke_factored(ab_ctx *ctx, ab_modal_sym *s, const ab_fem_factored *Kf) {
+  ab_status st = AB_OK;
+  AB_CHECK(s != NULL, AB_E_USAGE, "ab_modal_sym_set_Ke_factored: solver is NULL");
+  AB_CHECK(!Kf || ab_fem_factored_n(Kf) == s->n, AB_E_USAGE,
+           "ab_modal_sym_set_Ke_factored: factored Ke has %d DOFs, the solver %d", ab_fem_factored_n(Kf), s->n);
+  if (Kf && !s->pcg) AB_ALLOC(s->pcg, 5 * (size_t)s->n);
+  s->Kf = Kf;
+cleanup:
+  return st;
+}
+
+ab_status ab_modal_sym_create_beam(ab_ctx *ctx, const ab_beam *beam, const ab_modal_opts *opts, ab_modal_sym **s) {
+  ab_status st = AB_OK;
+  ab_modal_opts d;
+  AB_CHECK(beam != NULL && s != NULL, AB_E_USAGE, "ab_modal_sym_create_beam: bad arguments");
+  if (!opts) ab_modal_opts_default(&d), opts = &d;
+  AB_TRY(ab_modal_sym_create(ctx, ab_beam_M(beam), ab_beam_Ke(beam), ab_beam_Komega(beam), opts, s));
+  if (ab_beam_Ke_factored(beam) && ab_beam_roundoff_bound(beam) > opts->refine_above)
+    AB_TRY(ab_modal_sym_set_Ke_factored(ctx, *s, ab_beam_Ke_factored(beam)));
+cleanup:
+  return st;
+}
+
+/* y = (H Kf + Om2 Komega - sigma M) x with the factored Ke */
+static void apply_accurate(const ab_modal_sym *s, double H, double Om2, double sigma, const double *x, double *y) {
+  ab_fem_factored_mult(s->Kf, H, x, 0.0, y);
+  if (s->Komega && Om2 != 0.0) ab_fem_matrix_mult_transpose(s->Komega, Om2, x, 1.0, y);
+  if (sigma != 0.0) ab_fem_matrix_mult_transpose(s->M, -sigma, x, 1.0, y);
+}
+
+static double dot(int n, const double *a, const double *b) {
+  double v = 0.0;
+  for (int i = 0; i < n; i++) v += a[i] * b[i];
+  return v;
+}
+
+/* Refine y ~ A^{-1} b (y from the assembled factor) by preconditioned conjugate gradients on the factored A, the
+ * assembled factor the preconditioner (A symmetric positive definite: the factor exists). r^T F^{-1} r estimates the
+ * squared A-norm of the error and b^T y = y^T A y the solution's: the energy norm weighs every mode by its
+ * eigenvalue, so near-rigid components (a hinged blade under a small negative shift), which dominate |y|, do not
+ * hide the elastic ones. Stops at a relative energy error of 4 eps, when it stagnates (no halving in 5 steps: the
+ * operator's own rounding), at refine_max steps, or on a breakdown (keeps the last iterate). */
+static ab_status refine_solve(ab_ctx *ctx, ab_modal_sym *s, double H, double Om2, double sigma, const double *b, double *y,
+                              ab_modal_result *res) {
+  ab_status st = AB_OK;
+  const int n = s->n;
+  double *r = s->pcg, *z = r + n, *p = z + n, *q = p + n, rz;
+  apply_accurate(s, H, Om2, sigma, y, q);
+  for (int i = 0; i < n; i++) r[i] = b[i] - q[i];
+  AB_TRY(ab_fem_chol_solve(ctx, s->chol, r, z));
+  memcpy(p, z, sizeof *p * (size_t)n);
+  rz = dot(n, r, z);
+  {
+    const double tol2 = 16 * 2.220446049250313e-16 * 2.220446049250313e-16;
+    double best = rz;
+    int since = 0;
+    for (int it = 0; it < s->opts.refine_max && rz > tol2 * fabs(dot(n, b, y)); it++) {
+      double pq, a, rz1;
+      apply_accurate(s, H, Om2, sigma, p, q);
+      pq = dot(n, p, q);
+      if (!(pq > 0)) break;
+      a = rz / pq;
+      for (int i = 0; i < n; i++) {
+        y[i] += a * p[i];
+        r[i] -= a * q[i];
+      }
+      res->stats.n_refine++;
+      AB_TRY(ab_fem_chol_solve(ctx, s->chol, r, z));
+      rz1 = dot(n, r, z);
+      if (!(rz1 > 0)) break;
+      if (rz1 < 0.5 * best)
+        best = rz1, since = 0;
+      else if (++since >= 5)
+        break;
+      for (int i = 0; i < n; i++) p[i] = z[i] + (rz1 / rz) * p[i];
+      rz = rz1;
+    }
+  }
+cleanup:
+  return st;
+}
+
 static ab_status solve_arpack(ab_ctx *ctx, ab_modal_sym *s, double H, double Om2, ab_modal_result *res) {
   ab_status st = AB_OK;
   a_int ido = 0, info = 1, iparam[11], ipntr[14];
@@ -639,7 +724,13 @@ static ab_status solve_arpack(ab_ctx *ctx, ab_modal_sym *s, double H, double Om2
         ab_fem_matrix_mult_transpose(s->M, 1.0, x, 0.0, y);
         Mx = y;
       }
-      AB_TRY(ab_fem_chol_solve(ctx, s->chol, Mx, y));
+      if (s->Kf) { /* the right-hand side kept for the refinement */
+        double *bb = s->pcg + 4 * (size_t)n;
+        memcpy(bb, Mx, sizeof *bb * (size_t)n);
+        AB_TRY(ab_fem_chol_solve(ctx, s->chol, bb, y));
+        AB_TRY(refine_solve(ctx, s, H, Om2, res->stats.sigma, bb, y, res));
+      } else
+        AB_TRY(ab_fem_chol_solve(ctx, s->chol, Mx, y));
       res->stats.n_op++;
     } else if (ido == 2) {
       ab_fem_matrix_mult_transpose(s->M, 1.0, s->workd + ipntr[0] - 1, 0.0, s->workd + ipntr[1] - 1);
@@ -696,10 +787,26 @@ ab_status ab_modal_sym_solve(ab_ctx *ctx, ab_modal_sym *s, double H, double Omeg
            H, Omega);
   memset(&res->stats, 0, sizeof res->stats);
   res->n = 0;
+  s->skip_zero = 0;
   if (s->dense)
     AB_TRY(solve_dense(ctx, s, eval_A(s, H, Omega * Omega, 0.0), res));
-  else
+  else {
     AB_TRY(solve_arpack(ctx, s, H, Omega * Omega, res));
+    /* A refined solve needs K - sigma M well away from singular: on a fine mesh the assembled factor exists at
+       sigma = 0 even for a singular K (a hinged blade at rest), where the refinement has no solution to converge
+       to. A lowest eigenvalue 1e-10 below the highest wanted one is such a K: solved again below 0. */
+    if (s->Kf && s->opts.auto_shift && res->stats.sigma == 0.0 && res->n > 1 &&
+        fabs(res->omega2[0]) <= 1e-10 * fabs(res->omega2[res->n - 1])) {
+      ab_modal_stats first = res->stats;
+      s->skip_zero = 1;
+      memset(&res->stats, 0, sizeof res->stats);
+      res->n = 0;
+      AB_TRY(solve_arpack(ctx, s, H, Omega * Omega, res));
+      res->stats.n_factor += first.n_factor;
+      res->stats.n_op += first.n_op;
+      res->stats.n_refine += first.n_refine;
+    }
+  }
 cleanup:
   return st;
 }
