@@ -99,7 +99,8 @@ typedef struct ab_coupling_controls {
 
 /* Prescribed hub motion in the hub frame (zero = none). */
 typedef struct ab_coupling_hub {
-  double rate[3];     /* rad/s angular velocity (about X aft, Y starboard, Z up) */
+  double rate[3];     /* rad/s angular velocity (about X aft, Y starboard, Z up; about Z it adds to the rotor speed the
+                         blades see) */
   double rate_dot[3]; /* rad/s^2 angular acceleration */
   double vel[3];      /* m/s velocity perturbation (aerodynamic) */
   double acc[3];      /* m/s^2 linear acceleration (inertial) */

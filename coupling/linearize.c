@@ -110,9 +110,9 @@ cleanup:
 }
 
 /* The outputs of a periodic state's revolution averages: hub forces and moments (fixed hub frame), shaft torque. */
-static void outputs(const ab_coupling_rotor *r, const ab_coupling_rev *rev, double out[AB_COUPLING_DERIV_NOUT]) {
+static void outputs(const ab_coupling_rev *rev, double out[AB_COUPLING_DERIV_NOUT]) {
   for (int d = 0; d < 6; d++) out[d] = rev->hub_mean[d];
-  out[6] = rev->cq * r->norm_T * r->R;
+  out[6] = -rev->hub_mean[5]; /* the shaft torque, N m (CQ is on the tip speed the blades see) */
 }
 
 ab_status ab_coupling_derivatives(ab_ctx *ctx, ab_coupling_rotor *r, const ab_coupling_deriv_opts *opts,
@@ -133,7 +133,7 @@ ab_status ab_coupling_derivatives(ab_ctx *ctx, ab_coupling_rotor *r, const ab_co
   {
     ab_coupling_rev rev;
     AB_TRY(ab_coupling_rotor_periodic(ctx, r, &o.periodic, &rev));
-    outputs(r, &rev, out->base);
+    outputs(&rev, out->base);
     ab_coupling_rotor_state_get(r, y0);
   }
   const double VR = b.omega * r->R, h = o.rel_step > 0.0 ? o.rel_step : 1e-3;
@@ -149,7 +149,7 @@ ab_status ab_coupling_derivatives(ab_ctx *ctx, ab_coupling_rotor *r, const ab_co
                "derivatives: no periodic state with %s changed by %+.3g (%s) from the operating point (Omega %g rad/s, "
                "mu %g)",
                in_names[i], s ? -d : d, i < 3 ? "m/s" : (i < 6 || i == 9 ? "rad/s" : "rad"), b.omega, b.mu);
-      outputs(r, &rev, v[s]);
+      outputs(&rev, v[s]);
       restore(ctx, r, &b, y0);
     }
     for (int k = 0; k < AB_COUPLING_DERIV_NOUT; k++) out->d[k][i] = (v[0][k] - v[1][k]) / (2.0 * d);

@@ -915,9 +915,10 @@ double ab_coupling_rotor_energy(const ab_coupling_rotor *r) {
  * small products (k the modes or the station loads) by BLAS (its run-time dispatched kernels measured 20 % fewer
  * instructions per step than the compiler's loops of the same products). */
 /* Hub-motion terms of blade b at azimuth psib, blade components: hub angular rate about the blade axis (wbx) and the
- * rotor axis (wbz), angular acceleration (wdy, wdz), linear acceleration ex; from the hub motion h (NULL: none). */
+ * angular acceleration (wdy, wdz), linear acceleration ex; from the hub motion h (NULL: none). The hub's rate about
+ * the rotor axis is no hub term: it adds to the rotor speed the blades see (Wa, ab_coupling_rhs). */
 typedef struct hub_terms {
-  double ex[3], wbx, wbz, wdy, wdz;
+  double ex[3], wbx, wdy, wdz;
 } hub_terms;
 
 static void blade_hub_terms(const ab_coupling_hub *hm, double psib, hub_terms *t) {
@@ -926,7 +927,6 @@ static void blade_hub_terms(const ab_coupling_hub *hm, double psib, hub_terms *t
     const double c = cos(psib), s = sin(psib);
     const double *h = hm->rate, *hd = hm->rate_dot, *a = hm->acc;
     t->wbx = h[0] * c + h[1] * s;
-    t->wbz = h[2];
     t->wdy = -hd[0] * s + hd[1] * c;
     t->wdz = hd[2];
     t->ex[0] = a[0] * c + a[1] * s;
@@ -944,7 +944,7 @@ static void hub_forcing_add(const ab_coupling_rotor *r, const hub_terms *t, doub
   const double *Au = r->hubv, *Av = Au + n, *Aw = Av + n, *Bu = Aw + n, *Bv = Bu + n, *Bw = Bv + n;
   for (int i = 0; i < n; i++)
     F[i] += -(t->ex[0] * Au[i] + t->ex[1] * Av[i] + t->ex[2] * Aw[i]) - t->wdz * Bv[i] + t->wdy * Bw[i] +
-            2.0 * r->Wa * t->wbz * Bu[i] - 2.0 * r->Wa * t->wbx * Bw[i];
+            -2.0 * r->Wa * t->wbx * Bw[i];
 }
 
 /* The hub motion of a unit rate (or acceleration) of body dof k: hub velocity (acceleration) acc, angular rate
@@ -1176,8 +1176,10 @@ ab_status ab_coupling_rhs(ab_ctx *ctx, ab_coupling_rotor *r, double psi, const d
   /* the rotor speed and azimuth this evaluation sees: with the speed dof, the reference ones plus its states (the
    * airspeed held: mu and lambda scale with Omega / Wa) */
   const int ks = r->sp_on ? r->nz - 1 : -1;
-  const double dW = ks >= 0 ? y[r->zoff + r->nz + ks] : 0.0;
+  const double dW = (ks >= 0 ? y[r->zoff + r->nz + ks] : 0.0) + (r->has_hub ? r->hub.rate[2] : 0.0);
   if (ks >= 0) psi += y[r->zoff + ks];
+  /* the rotor speed the blades see: the shaft's (reference plus the speed dof's change) plus the hub's yaw rate, the
+   * rotation of the blades about the rotor axis in inertial space */
   const double Wa = r->Omega + dW, sc = r->Omega / Wa;
   AB_CHECK(Wa > 0.0, AB_E_DIVERGED, "the rotor stopped at t = %.6g s: rotor speed %.6g rad/s (free rotor speed)",
            r->time, Wa);
@@ -1209,6 +1211,7 @@ ab_status ab_coupling_rhs(ab_ctx *ctx, ab_coupling_rotor *r, double psi, const d
       fl.hub_rate[d] = r->hubx.rate[d];
       fl.hub_vel[d] = r->hubx.vel[d];
     }
+    fl.hub_rate[2] = 0.0; /* in fl.omega = Wa */
   }
   double T = 0.0, cmx = 0.0, cmy = 0.0;
   const double lnorm = 1.0 / (r->rho * Wa * Wa * r->R * r->R * r->R);
@@ -1744,7 +1747,7 @@ static void mass_point_force(const ab_coupling_rotor *r, int j, const double *q,
     wdd += Uw[i] * qdd[i];
   }
   const double dm = red->lq_dm[j], x = red->lq_r[j];
-  f[0] = dm * (W * W * (x + u) + 2.0 * W * vd - udd - t->ex[0] + 2.0 * W * t->wbz * x);
+  f[0] = dm * (W * W * (x + u) + 2.0 * W * vd - udd - t->ex[0]);
   f[1] = dm * (W * W * v - 2.0 * W * ud - vdd - t->ex[1] - t->wdz * x);
   f[2] = dm * (-wdd - t->ex[2] + t->wdy * x - 2.0 * W * t->wbx * x);
   pos[0] = x + u;
@@ -1820,7 +1823,7 @@ static void root_loads(const ab_coupling_rotor *r, double psib, const double *q,
   const double Auqd = AB_DOT(Au, qd), Avqd = AB_DOT(Av, qd), Buqd = AB_DOT(Bu, qd);
   const double Auqdd = AB_DOT(Au, qdd), Avqdd = AB_DOT(Av, qdd), Awqdd = AB_DOT(Aw, qdd);
   const double Bvqdd = AB_DOT(Bv, qdd), Bwqdd = AB_DOT(Bw, qdd);
-  F[0] += W2 * ((steady ? S1 : 0.0) + Auq) + 2.0 * W * Avqd - Auqdd - ex[0] * m + 2.0 * W * t.wbz * S1;
+  F[0] += W2 * ((steady ? S1 : 0.0) + Auq) + 2.0 * W * Avqd - Auqdd - ex[0] * m;
   F[1] += W2 * Avq - 2.0 * W * Auqd - Avqdd - ex[1] * m - t.wdz * S1;
   F[2] += -Awqdd - ex[2] * m + c2 * S1;
   /* M0 = sum (v f2 - w f1) */
@@ -1828,16 +1831,14 @@ static void root_loads(const ab_coupling_rotor *r, double psib, const double *q,
   const double wf1 =
       W2 * AB_DOT(z[WV], q) - 2.0 * W * AB_DOT(z[WU], qd) - AB_DOT(z[WV], qdd) - ex[1] * Awq - t.wdz * Bwq;
   /* M1 = sum (w f0 - p0 f2), p0 = x - e + u */
-  const double wf0 = W2 * (Bwq + AB_DOT(z[WU], q)) + 2.0 * W * AB_DOT(z[WV], qd) - AB_DOT(z[WU], qdd) - ex[0] * Awq +
-                     2.0 * W * t.wbz * Bwq;
+  const double wf0 = W2 * (Bwq + AB_DOT(z[WU], q)) + 2.0 * W * AB_DOT(z[WV], qd) - AB_DOT(z[WU], qdd) - ex[0] * Awq;
   const double p0f2 =
       -(Bwqdd - e * Awqdd) - ex[2] * (S1 - e * m) + c2 * (S2 - e * S1) - AB_DOT(z[UW], qdd) - ex[2] * Auq + c2 * Buq;
   /* M2 = sum (p0 f1 - v f0) */
   const double p0f1 = W2 * (Bvq - e * Avq) - 2.0 * W * (Buqd - e * Auqd) - (Bvqdd - e * Avqdd) - ex[1] * (S1 - e * m) -
                       t.wdz * (S2 - e * S1) + W2 * AB_DOT(z[UV], q) - 2.0 * W * AB_DOT(z[UU], qd) - AB_DOT(z[UV], qdd) -
                       ex[1] * Auq - t.wdz * Buq;
-  const double vf0 = W2 * (Bvq + AB_DOT(z[VU], q)) + 2.0 * W * AB_DOT(z[VV], qd) - AB_DOT(z[VU], qdd) - ex[0] * Avq +
-                     2.0 * W * t.wbz * Bvq;
+  const double vf0 = W2 * (Bvq + AB_DOT(z[VU], q)) + 2.0 * W * AB_DOT(z[VV], qd) - AB_DOT(z[VU], qdd) - ex[0] * Avq;
 #undef AB_DOT
   M[0] += vf2 - wf1;
   M[1] += wf0 - p0f2;
@@ -1860,7 +1861,7 @@ ab_status ab_coupling_rotor_get(ab_ctx *ctx, ab_coupling_rotor *r, ab_coupling_o
   out->time = r->time;
   out->psi = psi;
   out->n_blades = r->nb;
-  out->omega = r->Wa;
+  out->omega = r->Omega + (r->sp_on ? r->y[r->zoff + 2 * r->nz - 1] : 0.0); /* the shaft's, relative to the hub */
   if (r->sp_on) {
     out->omega_dot = r->zacc[r->nz - 1];
     out->q_drive = r->sp_Q;

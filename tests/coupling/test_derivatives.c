@@ -59,6 +59,12 @@ int main(void) {
                   lv);
     AB_TEST_CHECK(dv.d[6][6] > 0.0 && dv.n_states == ab_coupling_rotor_n_state(rot),
                   "the torque grows with collective (%.4g N m/rad); %d states", dv.d[6][6], dv.n_states);
+    /* a steady yaw rate r about the shaft turns the blades as a rotor-speed change does (at the same airspeed, here
+     * none): Z_r = Z_Omega and the shaft torque N_r = N_Omega (Newton: the blades' rotation in inertial space) */
+    AB_TEST_CHECK(fabs(dv.d[2][5] - dv.d[2][9]) <= 2e-3 * fabs(dv.d[2][9]) &&
+                      fabs(dv.d[5][5] - dv.d[5][9]) <= 2e-3 * fabs(dv.d[5][9]),
+                  "yaw rate = rotor speed: Z_r %.6g (Z_Omega %.6g), N_r %.6g (N_Omega %.6g)", dv.d[2][5], dv.d[2][9],
+                  dv.d[5][5], dv.d[5][9]);
     /* the central differences converged in their step: every derivative above 1e-4 of its output's largest with a
      * 4 x larger and a 4 x smaller step within 2 % (issue 14: derivatives vs central differences of the loop's
      * one-revolution averages within 2 %) */
