@@ -282,7 +282,7 @@ cleanup:
   return st;
 }
 
-void *ab_atomic_file_stream(ab_atomic_file *af) { return af ? af->fp : NULL; }
+FILE *ab_atomic_file_stream(ab_atomic_file *af) { return af ? af->fp : NULL; }
 
 ab_status ab_atomic_file_commit(ab_ctx *ctx, ab_atomic_file **af) {
   ab_status st = AB_OK;

@@ -57,7 +57,7 @@ static ab_status write_history(ab_ctx *ctx, const ab_coupling_rotor *r, const ch
   ab_atomic_file *af = NULL;
   static const char *load[6] = {"Fx", "Fy", "Fz", "Mx", "My", "Mz"};
   AB_TRY(ab_atomic_file_open(ctx, path, &af));
-  FILE *f = (FILE *)ab_atomic_file_stream(af);
+  FILE *f = ab_atomic_file_stream(af);
   fprintf(f,
           "# aeroblade simulate: SI units, angles deg; root loads blade frame about the root point; hub loads "
           "about the rotor centre (fixed: X aft, Y starboard, Z up; rot: rotating with blade 0)\n");

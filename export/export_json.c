@@ -79,7 +79,7 @@ static ab_status write_doc(ab_ctx *ctx, const cJSON *root, const char *path) {
   AB_CHECK(text, AB_E_NOMEM, "%s: out of memory printing the JSON document", path);
   AB_TRY(ab_atomic_file_open(ctx, path, &af));
   {
-    FILE *f = (FILE *)ab_atomic_file_stream(af);
+    FILE *f = ab_atomic_file_stream(af);
     AB_CHECK(fputs(text, f) >= 0 && fputc('\n', f) != EOF, AB_E_IO, "%s: write error", path);
   }
   AB_TRY(ab_atomic_file_commit(ctx, &af));

@@ -347,10 +347,10 @@ ab_status ab_input_model_write(ab_ctx *ctx, const ab_input_model *model, const c
   }
   /* the section table first: the YAML file names it */
   AB_TRY(ab_atomic_file_open(ctx, csv_path, &cf));
-  AB_TRY(write_csv(ctx, model, (FILE *)ab_atomic_file_stream(cf)));
+  AB_TRY(write_csv(ctx, model, ab_atomic_file_stream(cf)));
   AB_TRY(ab_atomic_file_commit(ctx, &cf));
   AB_TRY(ab_atomic_file_open(ctx, yaml_path, &yf));
-  AB_TRY(write_yaml(ctx, model, csv_name, (FILE *)ab_atomic_file_stream(yf)));
+  AB_TRY(write_yaml(ctx, model, csv_name, ab_atomic_file_stream(yf)));
   AB_TRY(ab_atomic_file_commit(ctx, &yf));
 cleanup:
   ab_atomic_file_abort(&cf);

@@ -75,7 +75,7 @@ int main(void) {
     ab_atomic_file *af = NULL;
     remove(path);
     AB_TEST_CHECK(ab_atomic_file_open(ctx, path, &af) == AB_OK, "atomic open");
-    fputs("hello\n", (FILE *)ab_atomic_file_stream(af));
+    fputs("hello\n", ab_atomic_file_stream(af));
     AB_TEST_CHECK(!file_exists(path), "target absent before commit");
     AB_TEST_CHECK(ab_atomic_file_commit(ctx, &af) == AB_OK && file_exists(path), "committed");
     {
@@ -88,12 +88,12 @@ int main(void) {
     }
     remove(path);
     ab_atomic_file_open(ctx, path, &af);
-    fputs("partial", (FILE *)ab_atomic_file_stream(af));
+    fputs("partial", ab_atomic_file_stream(af));
     ab_atomic_file_abort(&af);
     AB_TEST_CHECK(!file_exists(path) && af == NULL, "aborted: nothing written");
     ab_ctx_set_write_fail(ctx, 1);
     ab_atomic_file_open(ctx, path, &af);
-    fputs("doomed", (FILE *)ab_atomic_file_stream(af));
+    fputs("doomed", ab_atomic_file_stream(af));
     AB_TEST_CHECK(ab_atomic_file_commit(ctx, &af) == AB_E_IO, "simulated disk-full reported");
     AB_TEST_CHECK(!file_exists(path), "failed write leaves no target");
     AB_TEST_CHECK(ab_atomic_file_open(ctx, "/nonexistent-dir/x.txt", &af) == AB_E_IO, "unwritable directory reported");
