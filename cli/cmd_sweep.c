@@ -24,12 +24,6 @@
 #include "cli/sweep.h"
 #include "coupling/ab_coupling.h"
 
-static double now(void) {
-  struct timespec t;
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
 /* ---- a growing text ------------------------------------------------------------------------------------------- */
 typedef struct text {
   char *s;
@@ -461,7 +455,7 @@ static ab_status point_row(worker *w, int i, text *row, int *failed) {
       return AB_E_NOMEM;
   {
     const size_t keys_end = row->n;
-    const double t0 = now();
+    const double t0 = ab_clock_monotonic();
     st = point_setup(w, i, &o);
     if (st == AB_OK) switch (s->analysis) {
         case AB_CLI_SWEEP_MODES:
@@ -477,7 +471,7 @@ static ab_status point_row(worker *w, int i, text *row, int *failed) {
           st = point_simulate(w, &o, row);
           break;
       }
-    w->analysis_seconds += now() - t0;
+    w->analysis_seconds += ab_clock_monotonic() - t0;
     w->n_done++;
     if (st != AB_OK && st != AB_E_NO_CONVERGENCE && st != AB_E_DIVERGED) {
       /* no values (a trim that did not converge and a diverged simulation keep theirs) */
@@ -614,7 +608,7 @@ static ab_status output_row(ab_ctx *ctx, output *out, int i, char *row, int fail
   }
   AB_CHECK(fflush(out->f) == 0, AB_E_IO, "sweep: cannot write %s: %s", partial, strerror(errno));
   if (out->progress) {
-    const double t = now(), el = t - out->t0;
+    const double t = ab_clock_monotonic(), el = t - out->t0;
     const int to_run = out->n - out->resumed, got = out->done;
     /* on a terminal one line updated in place; else a line at every tenth of the study */
     if (out->tty ? (t - out->last_print > 0.2 || got == to_run) : (got * 10 / to_run != (got - 1) * 10 / to_run)) {
@@ -799,7 +793,7 @@ int ab_cli_sweep_command(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
   int mpi = 0, first = 0;
 #endif
   long plen = 0;
-  double t0 = now();
+  double t0 = ab_clock_monotonic();
   memset(&w, 0, sizeof w);
   memset(&out, 0, sizeof out);
 #ifdef AB_HAVE_MPI
@@ -810,7 +804,7 @@ int ab_cli_sweep_command(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
     MPI_Comm_rank(MPI_COMM_WORLD, &rank);
     MPI_Comm_size(MPI_COMM_WORLD, &size);
     mpi = 1;
-    t0 = now(); /* wall_seconds: from here (the launch and MPI_Init left out) */
+    t0 = ab_clock_monotonic(); /* wall_seconds: from here (the launch and MPI_Init left out) */
   }
 #endif
   {
@@ -878,7 +872,7 @@ cleanup:
   }
 #endif
   if (st == AB_OK && ab_ctx_error_count(ctx) == 0 && ok) {
-    double t_loop = now();
+    double t_loop = ab_clock_monotonic();
     if (rank == 0) {
 #ifdef AB_HAVE_MPI
       if (mpi && size > 1)
@@ -891,7 +885,7 @@ cleanup:
     else
       st = run_mpi(ctx, &w, &out, partial, rank, size, s->n_points, first);
 #endif
-    t_loop = now() - t_loop;
+    t_loop = ab_clock_monotonic() - t_loop;
     if (rank == 0 && st == AB_OK) {
       AB_CHECK(fclose(out.f) == 0, AB_E_IO, "sweep: cannot write %s: %s", partial, strerror(errno));
       out.f = NULL;
@@ -904,7 +898,7 @@ cleanup:
         cJSON_AddStringToObject(o, "analysis", ab_cli_sweep_analysis_name(s->analysis));
         cJSON_AddNumberToObject(o, "points", out.n);
         cJSON_AddNumberToObject(o, "ranks", size);
-        cJSON_AddNumberToObject(o, "wall_seconds", now() - t0);
+        cJSON_AddNumberToObject(o, "wall_seconds", ab_clock_monotonic() - t0);
         cJSON_AddStringToObject(o, "output", opath);
         cJSON_AddNumberToObject(o, "failed", out.failed);
         cJSON_AddNumberToObject(o, "resumed", out.resumed);
@@ -916,7 +910,7 @@ cleanup:
         ab_cli_json_print(c, path, o);
       } else if (!c->quiet) {
         printf("sweep %s: %d points (%s) on %d rank%s in %.3f s%s, %d failed: %s\n", path, out.n,
-               ab_cli_sweep_analysis_name(s->analysis), size, size > 1 ? "s" : "", now() - t0,
+               ab_cli_sweep_analysis_name(s->analysis), size, size > 1 ? "s" : "", ab_clock_monotonic() - t0,
                out.resumed ? " (resumed)" : "", out.failed, opath);
       }
       if (out.failed)

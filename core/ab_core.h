@@ -197,6 +197,10 @@ void ab_vec_clear(ab_vec *v);
  * MADV_HUGEPAGE / MADV_POPULATE_WRITE; advisory, a no-op elsewhere and below 2 MiB). core/prefault.c */
 void ab_prefault(void *p, size_t bytes);
 
+/* Wall-clock seconds from an arbitrary fixed origin (POSIX CLOCK_MONOTONIC: never steps back); only differences
+ * between two calls mean anything. For the timing statistics of the solvers and the program. */
+double ab_clock_monotonic(void);
+
 /* Write a file atomically: the content is produced into `path.tmp.XXXXXX` by the caller through
  * ab_atomic_file_open()/ab_atomic_file_commit(); on failure ab_atomic_file_abort() removes it.
  * Nothing partial ever appears under `path`. */

@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "ab_core.h"
@@ -327,4 +328,10 @@ const char *ab_fmt_double(char *buf, size_t n, double x) {
     if (strtod(buf, NULL) == x) break;
   }
   return buf;
+}
+
+double ab_clock_monotonic(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }

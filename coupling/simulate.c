@@ -4,15 +4,8 @@
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
-#include <time.h>
 
 #include "coupling/coupling_impl.h"
-
-static double now_seconds(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 /* columns: time, psi, per blade 12 (tip w v phi, rates, root Fx..Mz), hub fixed 6, hub rotating 6, ct cq cp, inflow,
  * per body dof its displacement and rate, with the rotor speed free: the speed, its rate and the drive torque */
@@ -107,7 +100,7 @@ ab_status ab_coupling_simulate_rows(ab_ctx *ctx, ab_coupling_rotor *r, int revs,
   const int N = r->spr, nsteps = revs * N, nc = n_columns(r);
   if (history_path || rows_out) AB_ALLOC(rows, (size_t)(nsteps + 1) * (size_t)nc);
   int nrow = 0, steps = 0;
-  const double t0 = now_seconds(), time0 = r->time;
+  const double t0 = ab_clock_monotonic(), time0 = r->time;
   /* all but the last revolution: plain steps (history rows when asked) */
   for (int s = 0; s < nsteps - N && run == AB_OK; s++) {
     if (rows) {
@@ -149,7 +142,7 @@ ab_status ab_coupling_simulate_rows(ab_ctx *ctx, ab_coupling_rotor *r, int revs,
     run = ab_coupling_rotor_get(ctx, r, &o);
     if (run == AB_OK) fill_row(&o, r->ni, r->sp_on, rows + (size_t)nrow++ * (size_t)nc);
   }
-  sum->wall_seconds = now_seconds() - t0;
+  sum->wall_seconds = ab_clock_monotonic() - t0;
   sum->omega_final = r->sp_on ? r->Omega + r->y[r->zoff + 2 * r->nz - 1] : r->Omega;
   sum->revs = revs;
   sum->steps = steps;

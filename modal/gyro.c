@@ -20,7 +20,6 @@
 #include <lapacke.h>
 #include <math.h>
 #include <string.h>
-#include <time.h>
 
 #include "modal/ab_modal.h"
 
@@ -329,12 +328,6 @@ cleanup:
   return st;
 }
 
-static double now_s(void) {
-  struct timespec t;
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
 typedef struct eig {
   double re, im;
   int col;  /* column of the (real part of the) eigenvector in z, -1 dense */
@@ -515,7 +508,7 @@ ab_status ab_modal_gyro_solve(ab_ctx *ctx, ab_modal_gyro *g, double H, double Om
   ab_status st = AB_OK;
   int n = g->n, N = 2 * n, ido = 0, info = 0, iparam[11] = {0}, ipntr[14] = {0};
   int lworkl = 3 * g->ncv * g->ncv + 6 * g->ncv, nconv, m = 0;
-  double t0 = now_s(), sig_ref;
+  double t0 = ab_clock_monotonic(), sig_ref;
   eig e[512];
   AB_CHECK(res && res->n_dof == n && res->n_max >= g->opts.n_modes, AB_E_USAGE,
            "gyroscopic solve: result sized for %d DOF x %d modes, need %d x %d", res ? res->n_dof : 0, res ? res->n_max : 0,
@@ -543,7 +536,7 @@ ab_status ab_modal_gyro_solve(ab_ctx *ctx, ab_modal_gyro *g, double H, double Om
   g->sigma = -(g->opts.auto_shift ? 1e-3 * sqrt(sig_ref > 0 ? sig_ref : 1.0) + 1e-2 * Omega : sqrt(fabs(g->opts.sigma)));
   if (g->sigma == 0) g->sigma = -1e-3;
   {
-    double tf = now_s();
+    double tf = ab_clock_monotonic();
     /* a singular shifted matrix: farther shifts, tried without recording their errors in the caller's context (the
      * last one is repeated with it, so that a failure is reported once) */
     st = factor_shift(NULL, g, H, Omega, dp, g->sigma);
@@ -552,13 +545,13 @@ ab_status ab_modal_gyro_solve(ab_ctx *ctx, ab_modal_gyro *g, double H, double Om
       st = factor_shift(NULL, g, H, Omega, dp, g->sigma);
     }
     if (st != AB_OK) AB_TRY(factor_shift(ctx, g, H, Omega, dp, g->sigma));
-    res->stats.seconds_factor = now_s() - tf;
+    res->stats.seconds_factor = ab_clock_monotonic() - tf;
   }
   res->stats.sigma = g->sigma;
   res->stats.n_factor = 1;
   if (g->opts.method == AB_MODAL_DENSE) {
     AB_TRY(solve_dense(ctx, g, res));
-    res->stats.seconds_eigen = now_s() - t0;
+    res->stats.seconds_eigen = ab_clock_monotonic() - t0;
     goto cleanup;
   }
   iparam[0] = 1;
@@ -610,7 +603,7 @@ ab_status ab_modal_gyro_solve(ab_ctx *ctx, ab_modal_gyro *g, double H, double Om
     return AB_ERR(ctx, AB_E_NO_CONVERGENCE,
                   "ARPACK found %d of the %d gyroscopic/damped modes asked for: raise ncv or ask for fewer modes", res->n,
                   g->opts.n_modes);
-  res->stats.seconds_eigen = now_s() - t0 - res->stats.seconds_factor;
+  res->stats.seconds_eigen = ab_clock_monotonic() - t0 - res->stats.seconds_factor;
 cleanup:
   return st;
 }

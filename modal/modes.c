@@ -21,16 +21,9 @@
 #include <lapacke.h>
 #include <math.h>
 #include <string.h>
-#include <time.h>
 
 #include "modal/modal_impl.h"
 
-
-static double now(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 void ab_modal_opts_default(ab_modal_opts *o) {
   if (!o) return;
@@ -504,7 +497,7 @@ static void finish_modes(ab_modal_sym *s, const ab_fem_matrix *K, ab_modal_resul
 static ab_status solve_dense(ab_ctx *ctx, ab_modal_sym *s, const ab_fem_matrix *K, ab_modal_result *res) {
   ab_status st = AB_OK;
   int n = s->n, info;
-  double t0 = now();
+  double t0 = ab_clock_monotonic();
   ab_fem_matrix_to_dense(K, s->Kd);
   ab_fem_matrix_to_dense(s->M, s->Md);
   info = LAPACKE_dsygvd_work(LAPACK_COL_MAJOR, 1, 'V', 'L', n, s->Kd, n, s->Md, n, s->w, s->work, s->lwork, s->iwork,
@@ -524,7 +517,7 @@ static ab_status solve_dense(ab_ctx *ctx, ab_modal_sym *s, const ab_fem_matrix *
   finish_modes(s, K, res, s->nev, s->Kx, s->nev);
   res->stats.sigma = 0.0;
   res->stats.n_converged = s->nev;
-  res->stats.seconds_eigen = now() - t0;
+  res->stats.seconds_eigen = ab_clock_monotonic() - t0;
 cleanup:
   return st;
 }
@@ -533,7 +526,7 @@ cleanup:
  * Leaves s->lcA holding the last matrix tried. */
 static ab_status factor_shifted(ab_ctx *ctx, ab_modal_sym *s, double H, double Om2, ab_modal_result *res) {
   ab_status st = AB_OK;
-  double t0 = now(), sigma = 0.0, cand[3];
+  double t0 = ab_clock_monotonic(), sigma = 0.0, cand[3];
   int nc = 0, tries, geo = 0;
   ab_status fst = AB_OK;
   if (s->opts.auto_shift) {
@@ -573,7 +566,7 @@ static ab_status factor_shifted(ab_ctx *ctx, ab_modal_sym *s, double H, double O
     }
   }
   if (fst == AB_OK && s->opts.auto_shift) s->last_sigma = sigma < 0 ? sigma : 0.0;
-  res->stats.seconds_factor = now() - t0;
+  res->stats.seconds_factor = ab_clock_monotonic() - t0;
   res->stats.sigma = sigma;
   if (fst != AB_OK) {
     if (s->opts.auto_shift)
@@ -621,7 +614,7 @@ static ab_status solve_arpack(ab_ctx *ctx, ab_modal_sym *s, double H, double Om2
   int n = s->n, nconv;
   double t0;
   AB_TRY(factor_shifted(ctx, s, H, Om2, res));
-  t0 = now();
+  t0 = ab_clock_monotonic();
   memset(iparam, 0, sizeof iparam);
   memset(ipntr, 0, sizeof ipntr);
   iparam[0] = 1;                /* exact shifts */
@@ -681,7 +674,7 @@ static ab_status solve_arpack(ab_ctx *ctx, ab_modal_sym *s, double H, double Om2
     double l1 = res->omega2[0], ln = res->omega2[s->nev - 1];
     s->warm_sigma = (s->opts.auto_shift && l1 > 0 && ln - l1 < l1) ? l1 - (ln - l1) : 0.0;
   }
-  res->stats.seconds_eigen = now() - t0;
+  res->stats.seconds_eigen = ab_clock_monotonic() - t0;
 cleanup:
   return st;
 }

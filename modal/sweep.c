@@ -15,7 +15,6 @@
 #include <lapacke.h>
 #include <math.h>
 #include <string.h>
-#include <time.h>
 
 #include "modal/ab_modal.h"
 #include "modal/modal_impl.h"
@@ -405,12 +404,6 @@ void ab_modal_sweep_destroy(ab_modal_sweep **sw) {
   *sw = NULL;
 }
 
-static double now_seconds(void) {
-  struct timespec t;
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
 /* Least-squares slope at x = 0 of y(x) fitted by a + b x (+ c x^2 when n >= 4); x = Omega^2, y = omega^2. */
 static double southwell_fit(int n, const double *x, const double *y) {
   double S[3][3] = {{0}}, r[3] = {0};
@@ -466,7 +459,7 @@ ab_status ab_modal_sweep_run(ab_ctx *ctx, ab_modal_sym *sym, const ab_fem_matrix
   double *prev = NULL, *MX = NULL, *macm = NULL, *dots = NULL, *prevc = NULL, *xs = NULL, *ys = NULL, dH = 0, dW = 0;
   int *taken = NULL, *assign = NULL;
   int nb, nsolve, n, cap_cross = 0;
-  double t0 = now_seconds();
+  double t0 = ab_clock_monotonic();
   rbasis rb = {0};
   int use_fast = 0, prev_coef = 0;
   double s_ke = 0, s_kw = 0, lam_prev = 0;
@@ -663,7 +656,7 @@ ab_status ab_modal_sweep_run(ab_ctx *ctx, ab_modal_sym *sym, const ab_fem_matrix
              AB_BEAM_NKIND * sizeof(double));
     }
     prev_coef = rb_used;
-    if (i == 0) sw->seconds_first = now_seconds() - t0;
+    if (i == 0) sw->seconds_first = ab_clock_monotonic() - t0;
   }
 
   /* Southwell coefficients over the low-speed points */
@@ -708,7 +701,7 @@ ab_status ab_modal_sweep_run(ab_ctx *ctx, ab_modal_sym *sym, const ab_fem_matrix
       }
     }
   }
-  sw->seconds_total = now_seconds() - t0;
+  sw->seconds_total = ab_clock_monotonic() - t0;
   sw->basis_size = rb.p;
   *out = sw;
   sw = NULL;
