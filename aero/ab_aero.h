@@ -119,6 +119,9 @@ typedef struct ab_aero_flight {
 /* Flight state from rotor speed (rad/s), radius (m), advance ratio and shaft tilt (rad, nose-down
  * positive, docs/input-format.md `operating.shaft_tilt`): lambda_free = mu tan(shaft_tilt); rates zero. */
 void ab_aero_flight_init(ab_aero_flight *fl, double omega, double radius, double mu, double shaft_tilt);
+/* Free-stream inflow ratio through the disk (+ down) of level flight at advance ratio mu with the shaft tilted
+ * shaft_tilt (rad, nose-down positive): mu tan(shaft_tilt). */
+double ab_aero_flight_lambda_free(double mu, double shaft_tilt);
 
 /* Motion of one section (elastic blade and induced inflow). */
 typedef struct ab_aero_motion {

@@ -45,7 +45,11 @@ void ab_aero_flight_init(ab_aero_flight *fl, double omega, double radius, double
   fl->omega = omega;
   fl->radius = radius;
   fl->mu = mu;
-  fl->lambda_free = mu * tan(shaft_tilt); /* nose-down tilt: the free stream crosses the disk downward */
+  fl->lambda_free = ab_aero_flight_lambda_free(mu, shaft_tilt);
+}
+
+double ab_aero_flight_lambda_free(double mu, double shaft_tilt) {
+  return mu * tan(shaft_tilt); /* nose-down tilt: the free stream crosses the disk downward */
 }
 
 void ab_aero_be_opts_default(ab_aero_be_opts *o) {

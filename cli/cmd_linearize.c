@@ -43,7 +43,7 @@ ab_status ab_cli_operating_point(ab_ctx *ctx, ab_cli_args *a, const char *cmd, c
   } else {
     ab_coupling_rev rev;
     AB_TRY(ab_coupling_rotor_create(ctx, model, bl->red, &o, rot));
-    ab_coupling_rotor_set_flight(*rot, mu, mu * tan(model->operating.shaft_tilt));
+    ab_coupling_rotor_set_flight(*rot, mu, ab_aero_flight_lambda_free(mu, model->operating.shaft_tilt));
     ab_coupling_controls cc;
     ab_coupling_rotor_get_controls(*rot, &cc);
     cc.collective = rco ? coll * AB_DEG : model->operating.collective;

@@ -131,7 +131,7 @@ int ab_cli_simulate(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
       ab_coupling_rotor_set_flight(rot, V * cos(alpha * AB_DEG) / VR, -V * sin(alpha * AB_DEG) / VR);
     } else {
       const double m = rm ? mu : model->operating.mu;
-      ab_coupling_rotor_set_flight(rot, m, m * tan(model->operating.shaft_tilt));
+      ab_coupling_rotor_set_flight(rot, m, ab_aero_flight_lambda_free(m, model->operating.shaft_tilt));
     }
   }
   AB_TRY(ab_coupling_rotor_init(ctx, rot, 0.0, 1));

@@ -27,7 +27,7 @@ ab_status ab_cli_stability_point(ab_ctx *ctx, const ab_input_model *model, const
   ab_coupling_opts_default(&o);
   o.omega = omega;
   AB_TRY(ab_coupling_rotor_create(ctx, model, bl->red, &o, &rot));
-  ab_coupling_rotor_set_flight(rot, mu, mu * tan(model->operating.shaft_tilt));
+  ab_coupling_rotor_set_flight(rot, mu, ab_aero_flight_lambda_free(mu, model->operating.shaft_tilt));
   ab_coupling_controls c;
   ab_coupling_rotor_get_controls(rot, &c);
   if (!trim) c.collective = coll;

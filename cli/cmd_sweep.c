@@ -413,7 +413,7 @@ static ab_status point_simulate(worker *w, const op *p, text *row) {
   ab_coupling_rotor_get_controls(rot, &ctl);
   if (!isnan(p->collective)) ctl.collective = p->collective * AB_DEG;
   ab_coupling_rotor_set_controls(rot, &ctl);
-  ab_coupling_rotor_set_flight(rot, mu, mu * tan(m->operating.shaft_tilt));
+  ab_coupling_rotor_set_flight(rot, mu, ab_aero_flight_lambda_free(mu, m->operating.shaft_tilt));
   AB_TRY(ab_coupling_rotor_init(ctx, rot, 0.0, 1));
   memset(&sum, 0, sizeof sum);
   st = ab_coupling_simulate_rows(ctx, rot, revs, NULL, NULL, &nrow, &sum);

@@ -21,7 +21,7 @@ ab_status ab_cli_trim_point(ab_ctx *ctx, const ab_input_model *model, const ab_c
   ab_status st = AB_OK;
   ab_coupling_trim_opts to;
   AB_TRY(ab_coupling_rotor_create(ctx, model, bl->red, o, rot));
-  ab_coupling_rotor_set_flight(*rot, mu, mu * tan(model->operating.shaft_tilt));
+  ab_coupling_rotor_set_flight(*rot, mu, ab_aero_flight_lambda_free(mu, model->operating.shaft_tilt));
   AB_TRY(ab_coupling_rotor_init(ctx, *rot, 0.0, 1));
   ab_coupling_trim_opts_default(&to);
   to.ct = ct;

@@ -141,7 +141,7 @@ static ab_status ref_create(ab_ctx *ctx, const ab_input_model *model, double ome
   o.integrator = AB_COUPLING_AUTO; /* as cmd_simulate.c */
   o.omega = omega;
   AB_TRY(ab_coupling_rotor_create(ctx, model, r->bl->red, &o, &r->rot));
-  ab_coupling_rotor_set_flight(r->rot, model->operating.mu, model->operating.mu * tan(model->operating.shaft_tilt));
+  ab_coupling_rotor_set_flight(r->rot, model->operating.mu, ab_aero_flight_lambda_free(model->operating.mu, model->operating.shaft_tilt));
   AB_TRY(ab_coupling_rotor_init(ctx, r->rot, 0.0, 1));
 cleanup:
   return st;
