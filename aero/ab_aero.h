@@ -104,6 +104,18 @@ void ab_aero_airfoil_set_blend(const ab_aero_airfoil_set *set, double r, ab_aero
 ab_status ab_aero_airfoil_set_lift_slope(ab_ctx *ctx, const ab_aero_airfoil_set *set, double r,
                                          const ab_aero_slope_opts *opts, double *a);
 
+/* Lock number and solidity of a model's rotor (docs/cli.md "Conventions"). */
+typedef struct ab_aero_lock_number {
+  int have;          /* 0: the model has no aero block or no chord column (nothing below computed) */
+  double chord_ref;  /* m, thrust-weighted chord c_ref = int c r^2 dr / int r^2 dr over the blade (c linear in r) */
+  double lift_slope; /* 1/rad, a: ab_aero_airfoil_set_lift_slope at 0.75 R (default options) */
+  double solidity;   /* sigma = Nb c_ref / (pi R) */
+  double lock;       /* gamma = rho a c_ref R^4 / I_beta (rho: operating.density) */
+} ab_aero_lock_number;
+/* For the blade's flap inertia about the root I_beta [kg m^2] (ab_beam_summary). Opens the model's airfoils
+ * (ab_aero_airfoil_set_create) unless aero.linear gives the slope; its statuses. */
+ab_status ab_aero_lock_number_eval(ab_ctx *ctx, const ab_input_model *m, double I_beta, ab_aero_lock_number *out);
+
 /* ---- Blade element (seed 004 eqs 26-28) ---------------------------------------------------------- */
 
 /* Rotor operating state seen by every section. */

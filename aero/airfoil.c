@@ -472,3 +472,34 @@ ab_status ab_aero_airfoil_set_lift_slope(ab_ctx *ctx, const ab_aero_airfoil_set 
 cleanup:
   return st;
 }
+
+ab_status ab_aero_lock_number_eval(ab_ctx *ctx, const ab_input_model *m, double I_beta, ab_aero_lock_number *out) {
+  ab_status st = AB_OK;
+  const ab_input_sections *s = &m->sections;
+  const double *r = s->col[AB_INPUT_COL_R], *c = s->col[AB_INPUT_COL_CHORD];
+  ab_aero_airfoil_set *set = NULL;
+  double num = 0, den = 0, a = 0;
+  memset(out, 0, sizeof *out);
+  if (!m->aero.present || !c) return AB_OK;
+  for (int i = 0; i + 1 < s->n; i++) { /* exact integrals of linear c(r) times r^2 */
+    double r0 = r[i], r1 = r[i + 1], c0 = c[i], c1 = c[i + 1], h = r1 - r0;
+    double k = (c1 - c0) / h; /* c = c0 + k (r - r0) */
+    double I2 = (r1 * r1 * r1 - r0 * r0 * r0) / 3, I3 = (r1 * r1 * r1 * r1 - r0 * r0 * r0 * r0) / 4;
+    num += (c0 - k * r0) * I2 + k * I3;
+    den += I2;
+  }
+  out->chord_ref = num / den;
+  if (m->aero.has_linear) {
+    a = m->aero.cl_alpha;
+  } else {
+    AB_TRY(ab_aero_airfoil_set_create(ctx, m, &set));
+    AB_TRY(ab_aero_airfoil_set_lift_slope(ctx, set, 0.75 * m->rotor.radius, NULL, &a));
+  }
+  out->lift_slope = a;
+  out->solidity = m->rotor.blades * out->chord_ref / (AB_PI * m->rotor.radius);
+  out->lock = m->operating.density * a * out->chord_ref * pow(m->rotor.radius, 4) / I_beta;
+  out->have = 1;
+cleanup:
+  ab_aero_airfoil_set_destroy(&set);
+  return st;
+}

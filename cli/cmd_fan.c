@@ -185,7 +185,7 @@ int ab_cli_fan(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
   }
   per_rev_axis = ab_cli_flag(a, "per-rev");
   if (ab_cli_unused(ctx, a)) goto cleanup;
-  AB_TRY(ab_cli_check_torsion_inertia(ctx, model));
+  AB_TRY(ab_modal_torsion_inertia_check(ctx, model));
 
   AB_TRY(ab_cli_sweep(ctx, c, model, &so, n_modes, np, NULL, Om, &beam, &sw, &swo));
   ab_cli_warn_unresolved(ctx, so.beam.n_elements > 0 ? AB_SRCLOC_NONE : model->mesh_loc, beam, sw->n_branches,

@@ -193,7 +193,7 @@ int ab_cli_hstudy(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
         "aero.linear, chord column)");
     goto cleanup;
   }
-  AB_TRY(ab_cli_check_torsion_inertia(ctx, model));
+  AB_TRY(ab_modal_torsion_inertia_check(ctx, model));
 
   AB_TRY(ab_cli_sweep(ctx, c, model, &so, n_modes, nH, H, NULL, &beam, &sw, &swo));
   ab_cli_warn_unresolved(ctx, so.beam.n_elements > 0 ? AB_SRCLOC_NONE : model->mesh_loc, beam, sw->n_branches,

@@ -212,7 +212,7 @@ ab_status ab_cli_modes_setup(ab_ctx *ctx, const ab_input_model *model, const ab_
   AB_TRY(ab_modal_result_create(ctx, ab_beam_n_dof(s->beam), n_modes, &s->res));
   /* gyroscopic/damped first-order solve with --coriolis, and automatically when the model has a lag damper
    * or structural damping (docs/cli.md, docs/theory.md) */
-  s->coriolis = coriolis || damped || ab_beam_C(s->beam);
+  s->coriolis = ab_modal_gyro_needed(s->beam, coriolis, damped);
   if (s->coriolis) {
     AB_TRY(ab_modal_gyro_create(ctx, ab_beam_M(s->beam), ab_beam_Ke(s->beam), ab_beam_Komega(s->beam),
                                 ab_beam_G(s->beam), ab_beam_C(s->beam), &s->mo, &s->gyro));
@@ -285,7 +285,7 @@ int ab_cli_modes(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
     goto cleanup;
   }
   if (ab_cli_unused(ctx, a)) goto cleanup;
-  AB_TRY(ab_cli_check_torsion_inertia(ctx, model));
+  AB_TRY(ab_modal_torsion_inertia_check(ctx, model));
   so.modes_given = r > 0; /* asked for: refused beyond the DOFs, not clamped */
   AB_TRY(ab_cli_modes_setup(ctx, model, &so, n_modes, &mo, coriolis, shapes != NULL, &ms));
   beam = ms.beam;
@@ -362,48 +362,6 @@ cleanup:
   return 0;
 }
 
-/* Lock number and solidity (docs/cli.md "Conventions"): thrust-weighted chord
- * c_ref = int c r^2 dr / int r^2 dr over the blade, sigma = Nb c_ref / (pi R), gamma = rho a c_ref R^4 / I_beta
- * with a the lift-curve slope near zero lift at M = 0 of the airfoil at 0.75 R. *have = 0 without aero data. */
-static ab_status lock_and_solidity(ab_ctx *ctx, const ab_input_model *m, double I_beta, double *lock, double *sigma,
-                                   double *a_out, double *c_ref, int *have) {
-  ab_status st = AB_OK;
-  const ab_input_sections *s = &m->sections;
-  const double *r = s->col[AB_INPUT_COL_R], *c = s->col[AB_INPUT_COL_CHORD];
-  ab_aero_airfoil_set *set = NULL;
-  double num = 0, den = 0, a = 0;
-  *have = 0;
-  if (!m->aero.present || !c) return AB_OK;
-  for (int i = 0; i + 1 < s->n; i++) { /* exact integrals of linear c(r) times r^2 */
-    double r0 = r[i], r1 = r[i + 1], c0 = c[i], c1 = c[i + 1], h = r1 - r0;
-    double k = (c1 - c0) / h; /* c = c0 + k (r - r0) */
-    double I2 = (r1 * r1 * r1 - r0 * r0 * r0) / 3, I3 = (r1 * r1 * r1 * r1 - r0 * r0 * r0 * r0) / 4;
-    num += (c0 - k * r0) * I2 + k * I3;
-    den += I2;
-  }
-  *c_ref = num / den;
-  if (m->aero.has_linear) {
-    a = m->aero.cl_alpha;
-  } else {
-    ab_aero_blend b;
-    ab_aero_slope_opts so;
-    double a_in = 0, a_out2 = 0;
-    AB_TRY(ab_aero_airfoil_set_create(ctx, m, &set));
-    ab_aero_slope_opts_default(&so);
-    ab_aero_airfoil_set_blend(set, 0.75 * m->rotor.radius, &b);
-    AB_TRY(ab_aero_airfoil_lift_slope(ctx, b.in, &so, &a_in, NULL));
-    AB_TRY(ab_aero_airfoil_lift_slope(ctx, b.out, &so, &a_out2, NULL));
-    a = (1 - b.w) * a_in + b.w * a_out2;
-  }
-  *a_out = a;
-  *sigma = m->rotor.blades * *c_ref / (AB_PI * m->rotor.radius);
-  *lock = m->operating.density * a * *c_ref * pow(m->rotor.radius, 4) / I_beta;
-  *have = 1;
-cleanup:
-  ab_aero_airfoil_set_destroy(&set);
-  return st;
-}
-
 /* Plausible Lock numbers: articulated and hingeless rotors lie at about 3-15 (Johnson, Rotorcraft Aeromechanics,
  * 2013, ch. 5); outside 1-20 a unit slip in the mass or chord column is likelier than a real blade. */
 #define AB_CLI_LOCK_MIN 1.0
@@ -434,15 +392,15 @@ int ab_cli_check(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
     double cf = sum.root_cf_coef * so.omega * so.omega;
     double R = model->rotor.radius;
     double e = model->root.offset;
-    double lock = 0, sigma = 0, a_lift = 0, c_ref = 0;
-    int have_aero = 0;
-    AB_TRY(lock_and_solidity(ctx, model, sum.flap_inertia, &lock, &sigma, &a_lift, &c_ref, &have_aero));
-    if (have_aero && !(lock >= AB_CLI_LOCK_MIN && lock <= AB_CLI_LOCK_MAX)) /* rotors: about 3-15 */
+    ab_aero_lock_number ln;
+    AB_TRY(ab_aero_lock_number_eval(ctx, model, sum.flap_inertia, &ln));
+    if (ln.have && !(ln.lock >= AB_CLI_LOCK_MIN && ln.lock <= AB_CLI_LOCK_MAX)) /* rotors: about 3-15 */
       ab_warn_set(ctx, model->aero.loc,
                   "Lock number gamma = rho a c R^4 / I_beta = %.4g is outside the usual %g-%g (density %.4g kg/m^3, "
                   "lift slope %.4g 1/rad, chord %.4g m, R = %.4g m, flap inertia %.4g kg m^2): check the section "
                   "table's mass [kg/m] and chord [m] units and operating.density",
-                  lock, AB_CLI_LOCK_MIN, AB_CLI_LOCK_MAX, model->operating.density, a_lift, c_ref, R, sum.flap_inertia);
+                  ln.lock, AB_CLI_LOCK_MIN, AB_CLI_LOCK_MAX, model->operating.density, ln.lift_slope, ln.chord_ref, R,
+                  sum.flap_inertia);
     if (c->json) {
       cJSON *o = cJSON_CreateObject(), *w = cJSON_CreateArray();
       cJSON_AddStringToObject(o, "command", "check");
@@ -454,11 +412,11 @@ int ab_cli_check(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
       cJSON_AddNumberToObject(o, "blade_mass", sum.mass);
       cJSON_AddNumberToObject(o, "first_moment", sum.first_moment);
       cJSON_AddNumberToObject(o, "flap_inertia", sum.flap_inertia);
-      if (have_aero) {
-        cJSON_AddNumberToObject(o, "lock_number", lock);
-        cJSON_AddNumberToObject(o, "solidity", sigma);
-        cJSON_AddNumberToObject(o, "lift_slope", a_lift);
-        cJSON_AddNumberToObject(o, "chord_ref", c_ref);
+      if (ln.have) {
+        cJSON_AddNumberToObject(o, "lock_number", ln.lock);
+        cJSON_AddNumberToObject(o, "solidity", ln.solidity);
+        cJSON_AddNumberToObject(o, "lift_slope", ln.lift_slope);
+        cJSON_AddNumberToObject(o, "chord_ref", ln.chord_ref);
       } else {
         cJSON_AddNullToObject(o, "lock_number");
         cJSON_AddNullToObject(o, "solidity");
@@ -479,11 +437,11 @@ int ab_cli_check(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
       printf("  first moment about root   %.6g kg m\n", sum.first_moment);
       printf("  flap inertia about root   %.6g kg m^2\n", sum.flap_inertia);
       printf("  root centrifugal force    %.6g N\n", cf);
-      if (have_aero) {
-        printf("  thrust-weighted chord     %.6g m\n", c_ref);
-        printf("  lift-curve slope (0.75R)  %.6g 1/rad (M = 0, near zero lift)\n", a_lift);
-        printf("  solidity                  %.6g\n", sigma);
-        printf("  Lock number               %.6g (density %.6g kg/m^3)\n", lock, model->operating.density);
+      if (ln.have) {
+        printf("  thrust-weighted chord     %.6g m\n", ln.chord_ref);
+        printf("  lift-curve slope (0.75R)  %.6g 1/rad (M = 0, near zero lift)\n", ln.lift_slope);
+        printf("  solidity                  %.6g\n", ln.solidity);
+        printf("  Lock number               %.6g (density %.6g kg/m^3)\n", ln.lock, model->operating.density);
       } else {
         printf("  Lock number, solidity     need an aero block and a chord column: not computed\n");
       }

@@ -276,7 +276,7 @@ static ab_status point_modes(worker *w, const op *o, text *row) {
     if (s->method && strcmp(s->method, "dense") == 0) mo.method = AB_MODAL_DENSE;
     AB_CHECK_AT(!s->method || !strcmp(s->method, "dense") || !strcmp(s->method, "arpack"), AB_E_INPUT, s->options_loc,
                 "options.method expects arpack or dense, got \"%s\"", s->method);
-    AB_TRY(ab_cli_check_torsion_inertia(ctx, w->model));
+    AB_TRY(ab_modal_torsion_inertia_check(ctx, w->model));
     w->have_ms = 1;
     AB_TRY(ab_cli_modes_setup(ctx, w->model, &so, w->n_modes, &mo, s->coriolis, 0, &w->ms));
   }

@@ -66,21 +66,6 @@ int ab_cli_struct_opts_parse(ab_ctx *ctx, ab_cli_args *a, const ab_input_model *
   return bad;
 }
 
-/* Torsion modes need torsional inertia (docs/input-format.md "Section table"). */
-ab_status ab_cli_check_torsion_inertia(ab_ctx *ctx, const ab_input_model *m) {
-  const ab_input_sections *s = &m->sections;
-  double sum = 0;
-  for (int i = 0; i < s->n; i++) {
-    if (s->col[AB_INPUT_COL_I_FLAP]) sum += fabs(s->col[AB_INPUT_COL_I_FLAP][i]);
-    if (s->col[AB_INPUT_COL_I_LAG]) sum += fabs(s->col[AB_INPUT_COL_I_LAG][i]);
-  }
-  for (int k = 0; k < m->n_point_masses; k++) sum += fabs(m->point_masses[k].I_torsion);
-  if (sum > 0) return AB_OK;
-  return AB_ERR_AT(ctx, AB_E_INPUT, s->loc,
-                   "the torsional inertia is zero along the whole blade (columns I_flap and I_lag absent or zero): "
-                   "give I_flap and/or I_lag [kg m] to compute modes");
-}
-
 /* dofs.csv beside the matrices: what each row/column of the .mtx files is (beam DOF map). */
 static ab_status write_dofs(ab_ctx *ctx, const ab_beam *b, const char *path) {
   ab_status st = AB_OK;

@@ -17,8 +17,6 @@ typedef struct ab_cli_struct_opts {
 
 /* Parse --rpm/--omega, --H, --element, --elements. Returns the number of problems (recorded in ctx). */
 int ab_cli_struct_opts_parse(ab_ctx *ctx, ab_cli_args *a, const ab_input_model *m, ab_cli_struct_opts *o);
-/* Torsion modes need torsional inertia (docs/input-format.md): a located error when it is zero everywhere. */
-ab_status ab_cli_check_torsion_inertia(ab_ctx *ctx, const ab_input_model *m);
 /* --dump-matrices DIR: M.mtx, Ke.mtx, Komega.mtx, G.mtx (C.mtx when damping exists) and dofs.csv (row, node, element,
  * r, dof, kind of every row of the matrices), each announced (ab_cli_wrote). */
 ab_status ab_cli_dump_matrices(ab_ctx *ctx, const ab_cli_common *c, const ab_beam *b, const char *dir);

@@ -124,6 +124,9 @@ ab_status ab_modal_zero_modes(ab_ctx *ctx, const ab_input_model *model, const ab
 ab_status ab_modal_static_check(ab_ctx *ctx, const ab_beam *beam, const ab_modal_opts *mo, double H, double omega);
 ab_status ab_modal_structural_check(ab_ctx *ctx, const ab_input_model *model, const ab_beam *beam,
                                     const ab_modal_opts *mo, double H);
+/* Torsion modes need torsional inertia (docs/input-format.md "Section table"): AB_E_INPUT located at the section
+ * table when the columns I_flap and I_lag and the point masses' I_torsion are zero (or absent) everywhere. */
+ab_status ab_modal_torsion_inertia_check(ab_ctx *ctx, const ab_input_model *m);
 
 /* Modal assurance criterion between two shapes of length n, weighted by M (M may be NULL: plain). */
 double ab_modal_mac(int n, const double *a, const double *b, const ab_fem_matrix *M);
@@ -218,6 +221,10 @@ ab_status ab_modal_gyro_create(ab_ctx *ctx, const ab_fem_matrix *M, const ab_fem
                                const ab_fem_matrix *Komega, const ab_fem_matrix *G, const ab_fem_matrix *C,
                                const ab_modal_opts *opts, ab_modal_gyro **g);
 void ab_modal_gyro_destroy(ab_modal_gyro **g);
+/* Whether the modes of beam need the first-order gyroscopic/damped solve (ab_modal_gyro) rather than the symmetric one
+ * (ab_modal_sym): when Coriolis coupling is asked for (coriolis), when the model has structural damping (damped, from
+ * ab_modal_damping_from_model) or when the beam has a damping matrix (a lag damper; docs/cli.md, docs/theory.md). */
+int ab_modal_gyro_needed(const ab_beam *beam, int coriolis, int damped);
 /* dp may be NULL (no structural damping besides C). res from ab_modal_result_create(n_dof, >= n_modes). */
 ab_status ab_modal_gyro_solve(ab_ctx *ctx, ab_modal_gyro *g, double H, double Omega, const ab_modal_damping *dp,
                               ab_modal_result *res);

@@ -121,6 +121,10 @@ void ab_modal_gyro_destroy(ab_modal_gyro **gp) {
   *gp = NULL;
 }
 
+int ab_modal_gyro_needed(const ab_beam *beam, int coriolis, int damped) {
+  return coriolis || damped || ab_beam_C(beam);
+}
+
 ab_status ab_modal_gyro_create(ab_ctx *ctx, const ab_fem_matrix *M, const ab_fem_matrix *Ke, const ab_fem_matrix *Komega,
                                const ab_fem_matrix *G, const ab_fem_matrix *C, const ab_modal_opts *opts,
                                ab_modal_gyro **out) {
