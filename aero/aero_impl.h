@@ -14,7 +14,7 @@
 #define AB_INFLOW_MAX_NMAX 49
 
 /* Function table: one per model (inflow_uniform.c, inflow_peters_haquang.c, inflow_peters_he.c). */
-typedef struct ab_inflow_ops {
+typedef struct ab_aero_inflow_ops {
   const char *name;
   ab_status (*setup)(ab_ctx *ctx, ab_aero_inflow *f);
   void (*forcing_add)(const ab_aero_inflow *f, double r, double psi, double dr, double lift, double *F);
@@ -26,10 +26,10 @@ typedef struct ab_inflow_ops {
   double (*eval)(const ab_aero_inflow *f, const double *x, double r, double psi);
   void (*summary)(const ab_aero_inflow *f, const ab_aero_inflow_flight *fl, const double *x, ab_aero_inflow_result *res);
   ab_status (*matrices)(ab_ctx *ctx, const ab_aero_inflow *f, double chi, double *mass, double *gain);
-} ab_inflow_ops;
+} ab_aero_inflow_ops;
 
 struct ab_aero_inflow {
-  const ab_inflow_ops *ops;
+  const ab_aero_inflow_ops *ops;
   ab_aero_inflow_opts o;
   int ns, nf;     /* states, forcing entries */
   double kg;      /* Hayden ground factor */
@@ -55,18 +55,18 @@ struct ab_aero_inflow {
 
 /* Shared helpers (inflow.c). */
 /* Momentum inflow u solving u = CT / (2 sqrt(mu^2 + (lambda_f + u)^2)) by Newton. */
-ab_status ab_inflow_momentum(ab_ctx *ctx, const ab_aero_inflow_opts *o, double mu, double lambda_f, double ct,
+ab_status ab_aero_inflow_momentum(ab_ctx *ctx, const ab_aero_inflow_opts *o, double mu, double lambda_f, double ct,
                              double *u, int *iters);
 /* Mass-flow parameters for the out-of-ground-equivalent momentum inflow u: V_T, V (seed 004 eqs 15-16), chi. */
-void ab_inflow_mass_flow(double mu, double lambda_f, double u, double *vt, double *v, double *chi);
+void ab_aero_inflow_mass_flow(double mu, double lambda_f, double u, double *vt, double *v, double *chi);
 
-extern const ab_inflow_ops ab_inflow_ops_uniform;
-extern const ab_inflow_ops ab_inflow_ops_peters_haquang;
-extern const ab_inflow_ops ab_inflow_ops_peters_he;
+extern const ab_aero_inflow_ops ab_aero_inflow_ops_uniform;
+extern const ab_aero_inflow_ops ab_aero_inflow_ops_peters_haquang;
+extern const ab_aero_inflow_ops ab_aero_inflow_ops_peters_he;
 
 /* Forcing {CT, CMx, CMy} shared by the uniform and Peters-HaQuang models (inflow.c). */
-void ab_inflow_loads3_forcing_add(const ab_aero_inflow *f, double r, double psi, double dr, double lift, double *F);
-void ab_inflow_loads3_forcing_loads(const ab_aero_inflow *f, double ct, double cmx, double cmy, double *F);
+void ab_aero_inflow_loads3_forcing_add(const ab_aero_inflow *f, double r, double psi, double dr, double lift, double *F);
+void ab_aero_inflow_loads3_forcing_loads(const ab_aero_inflow *f, double ct, double cmx, double cmy, double *F);
 
 /* ==== END INFLOW MODELS ========================================================================== */
 

@@ -68,8 +68,8 @@ static double momentum_residual(double mu, double lambda_f, double ct, double x)
   return fabs(2.0 * x * sqrt(mu * mu + lam * lam) - ct);
 }
 
-ab_status ab_inflow_momentum(ab_ctx *ctx, const ab_aero_inflow_opts *o, double mu, double lambda_f, double ct,
-                             double *u, int *iters) {
+ab_status ab_aero_inflow_momentum(ab_ctx *ctx, const ab_aero_inflow_opts *o, double mu, double lambda_f, double ct,
+                                  double *u, int *iters) {
   ab_status st = AB_OK;
   double x = 0.0, dx = 0.0, r_m2 = -1.0, r_m1 = -1.0, r_end;
   int it = 0, conv = 0, undefined = 0;
@@ -140,7 +140,7 @@ cleanup:
   return st;
 }
 
-void ab_inflow_mass_flow(double mu, double lambda_f, double u, double *vt, double *v, double *chi) {
+void ab_aero_inflow_mass_flow(double mu, double lambda_f, double u, double *vt, double *v, double *chi) {
   /* seed 004 eqs 15, 16, 20: V_T = sqrt(mu^2 + lambda^2), V = (mu^2 + (lambda + lambda_m) lambda) / V_T,
    * lambda = lambda_f + lambda_m; chi = atan(mu / |lambda|) from the disk normal. */
   double lam = lambda_f + u, t = sqrt(mu * mu + lam * lam);
@@ -171,9 +171,9 @@ ab_status ab_aero_inflow_create(ab_ctx *ctx, const ab_aero_inflow_opts *opts, ab
   AB_ALLOC(f, 1);
   f->o = o;
   f->kg = ab_aero_inflow_ground_factor(o.ground_height);
-  f->ops = o.model == AB_AERO_INFLOW_UNIFORM          ? &ab_inflow_ops_uniform
-           : o.model == AB_AERO_INFLOW_PETERS_HAQUANG ? &ab_inflow_ops_peters_haquang
-                                                      : &ab_inflow_ops_peters_he;
+  f->ops = o.model == AB_AERO_INFLOW_UNIFORM          ? &ab_aero_inflow_ops_uniform
+           : o.model == AB_AERO_INFLOW_PETERS_HAQUANG ? &ab_aero_inflow_ops_peters_haquang
+                                                      : &ab_aero_inflow_ops_peters_he;
   AB_TRY(f->ops->setup(ctx, f));
   *out = f;
   f = NULL;
@@ -308,14 +308,15 @@ cleanup:
 
 /* Forcing of the load-driven models (uniform, Peters-HaQuang): {CT, CMx, CMy} accumulated from the section lift per
  * unit span (nondimensional as in aero/README.md "Inflow"), or given directly. */
-void ab_inflow_loads3_forcing_add(const ab_aero_inflow *f, double r, double psi, double dr, double lift, double *F) {
+void ab_aero_inflow_loads3_forcing_add(const ab_aero_inflow *f, double r, double psi, double dr, double lift,
+                                       double *F) {
   (void)f;
   F[0] += lift * dr / AB_PI;
   F[1] += lift * r * sin(psi) * dr / AB_PI;
   F[2] -= lift * r * cos(psi) * dr / AB_PI;
 }
 
-void ab_inflow_loads3_forcing_loads(const ab_aero_inflow *f, double ct, double cmx, double cmy, double *F) {
+void ab_aero_inflow_loads3_forcing_loads(const ab_aero_inflow *f, double ct, double cmx, double cmy, double *F) {
   (void)f;
   F[0] = ct;
   F[1] = cmx;

@@ -68,14 +68,14 @@ static ab_status phq_deriv(ab_ctx *ctx, ab_aero_inflow *f, const ab_aero_inflow_
   }
   /* eq 21 with the cached L^-1, then the skew of this state; rebuild when it moved by > skew_tol */
   lm = 0.5 * (f->l3inv[0] * x[0] + f->l3inv[1] * x[1] + f->l3inv[2] * x[2]);
-  ab_inflow_mass_flow(fl->mu, fl->lambda_f, lm / f->kg, &vt, &v, &chi);
+  ab_aero_inflow_mass_flow(fl->mu, fl->lambda_f, lm / f->kg, &vt, &v, &chi);
   for (int it = 0; it < f->o.max_iter && fabs(chi - f->chi_cache) > f->o.skew_tol; it++) {
     double lm2;
     phq_Linv(chi, f->l3inv); /* eq 21 is implicit in chi: fixed point, normally 0 passes in a time loop */
     f->chi_cache = chi;
     f->stats.rebuilds++;
     lm2 = 0.5 * (f->l3inv[0] * x[0] + f->l3inv[1] * x[1] + f->l3inv[2] * x[2]);
-    ab_inflow_mass_flow(fl->mu, fl->lambda_f, lm2 / f->kg, &vt, &v, &chi);
+    ab_aero_inflow_mass_flow(fl->mu, fl->lambda_f, lm2 / f->kg, &vt, &v, &chi);
     if (fabs(lm2 - lm) <= f->o.tol) break;
     lm = lm2;
   }
@@ -96,8 +96,8 @@ static ab_status phq_steady(ab_ctx *ctx, ab_aero_inflow *f, const ab_aero_inflow
   int it = 0;
   /* steady state of eq 22: x = k_G L V^-1 F'; then (L^-1 x)_0 = k_G CT / V_T, so eq 21 makes lambda_m
    * exactly the momentum inflow: solve it first (Newton), then the gains at its skew angle */
-  AB_TRY(ab_inflow_momentum(ctx, &f->o, fl->mu, fl->lambda_f, F[0], &u, &it));
-  ab_inflow_mass_flow(fl->mu, fl->lambda_f, u, &vt, &v, &chi);
+  AB_TRY(ab_aero_inflow_momentum(ctx, &f->o, fl->mu, fl->lambda_f, F[0], &u, &it));
+  ab_aero_inflow_mass_flow(fl->mu, fl->lambda_f, u, &vt, &v, &chi);
   AB_CHECK(vt > 0.0 || (F[1] == 0.0 && F[2] == 0.0), AB_E_NUMERIC,
            "inflow: zero mass flow (CT = 0, mu = 0, lambda_f = 0) with moment forcing has no steady inflow");
   phq_L(chi, L);
@@ -130,13 +130,13 @@ static void phq_summary(const ab_aero_inflow *f, const ab_aero_inflow_flight *fl
   /* eq 21 is implicit in chi: fixed point from lambda_m = lambda_0 */
   for (int it = 0; it < f->o.max_iter; it++) {
     double prev = lm;
-    ab_inflow_mass_flow(fl->mu, fl->lambda_f, lm / f->kg, &vt, &v, &chi);
+    ab_aero_inflow_mass_flow(fl->mu, fl->lambda_f, lm / f->kg, &vt, &v, &chi);
     phq_Linv(chi, Li);
     lm = 0.5 * (Li[0] * x[0] + Li[1] * x[1] + Li[2] * x[2]);
     res->iterations = it + 1;
     if (fabs(lm - prev) <= f->o.tol) break;
   }
-  ab_inflow_mass_flow(fl->mu, fl->lambda_f, lm / f->kg, &vt, &v, &chi);
+  ab_aero_inflow_mass_flow(fl->mu, fl->lambda_f, lm / f->kg, &vt, &v, &chi);
   res->lambda_0 = res->lambda_mean = x[0];
   res->lambda_s = x[1];
   res->lambda_c = x[2];
@@ -155,6 +155,6 @@ static ab_status phq_matrices(ab_ctx *ctx, const ab_aero_inflow *f, double chi, 
   return AB_OK;
 }
 
-const ab_inflow_ops ab_inflow_ops_peters_haquang = {"peters-haquang",  phq_setup,   ab_inflow_loads3_forcing_add,
-                                                    ab_inflow_loads3_forcing_loads, phq_deriv,   phq_steady,
+const ab_aero_inflow_ops ab_aero_inflow_ops_peters_haquang = {"peters-haquang",  phq_setup,   ab_aero_inflow_loads3_forcing_add,
+                                                    ab_aero_inflow_loads3_forcing_loads, phq_deriv,   phq_steady,
                                                     phq_eval,          phq_summary, phq_matrices};

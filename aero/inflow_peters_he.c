@@ -241,14 +241,14 @@ static ab_status ph_deriv(ab_ctx *ctx, ab_aero_inflow *f, const ab_aero_inflow_f
   double vt, v, chi, u, thr = f->o.skew_tol > 0.0 ? f->o.skew_tol : SKEW_EXACT;
   int nc = f->ncos, nsn = f->nsin, it;
   if (!f->have_cache) { /* first call: start the skew from the (0,1) term */
-    ab_inflow_mass_flow(fl->mu, fl->lambda_f, sqrt(3.0) * x[0] / f->kg, &vt, &v, &chi);
+    ab_aero_inflow_mass_flow(fl->mu, fl->lambda_f, sqrt(3.0) * x[0] / f->kg, &vt, &v, &chi);
     AB_TRY(ph_rebuild(ctx, f, chi));
   }
   /* lambda_m = (2/sqrt 3) [L(chi)^-1 x]_1 and chi = chi(lambda_m): fixed point on the cached inverse,
    * rebuilt only when chi moved by more than skew_tol (usually once, then the check passes) */
   for (it = 0;; it++) {
     u = ph_lambda_m_cached(f, x) / f->kg;
-    ab_inflow_mass_flow(fl->mu, fl->lambda_f, u, &vt, &v, &chi);
+    ab_aero_inflow_mass_flow(fl->mu, fl->lambda_f, u, &vt, &v, &chi);
     if (fabs(chi - f->chi_cache) <= thr) break;
     if (it >= 8) break; /* not contracting: bracketed below */
     AB_TRY(ph_rebuild(ctx, f, chi));
@@ -257,16 +257,16 @@ static ab_status ph_deriv(ab_ctx *ctx, ab_aero_inflow *f, const ab_aero_inflow_f
     /* g(c) = chi(lambda_m(c)) - c has g(0) >= 0 and g(pi/2) <= 0: regula falsi (Illinois) on [0, pi/2] */
     double a = 0.0, b = 0.5 * AB_PI, ga, gb;
     AB_TRY(ph_rebuild(ctx, f, a));
-    ab_inflow_mass_flow(fl->mu, fl->lambda_f, ph_lambda_m_cached(f, x) / f->kg, &vt, &v, &chi);
+    ab_aero_inflow_mass_flow(fl->mu, fl->lambda_f, ph_lambda_m_cached(f, x) / f->kg, &vt, &v, &chi);
     ga = chi - a;
     AB_TRY(ph_rebuild(ctx, f, b));
-    ab_inflow_mass_flow(fl->mu, fl->lambda_f, ph_lambda_m_cached(f, x) / f->kg, &vt, &v, &chi);
+    ab_aero_inflow_mass_flow(fl->mu, fl->lambda_f, ph_lambda_m_cached(f, x) / f->kg, &vt, &v, &chi);
     gb = chi - b;
     int side = 0;
     for (it = 0;; it++) {
       const double c = ga - gb != 0.0 ? (a * (-gb) + b * ga) / (ga - gb) : 0.5 * (a + b);
       AB_TRY(ph_rebuild(ctx, f, c));
-      ab_inflow_mass_flow(fl->mu, fl->lambda_f, ph_lambda_m_cached(f, x) / f->kg, &vt, &v, &chi);
+      ab_aero_inflow_mass_flow(fl->mu, fl->lambda_f, ph_lambda_m_cached(f, x) / f->kg, &vt, &v, &chi);
       const double gc = chi - c;
       if (fabs(gc) <= thr || b - a <= thr) break;
       AB_CHECK(it < f->o.max_iter, AB_E_NO_CONVERGENCE,
@@ -308,7 +308,7 @@ cleanup:
 /* alpha = L(chi(u)) V(u)^-1 tau / 2 (out of ground effect) into a, for the mass-flow inflow u. */
 static void ph_steady_map(ab_aero_inflow *f, const ab_aero_inflow_flight *fl, const double *F, double u, double *a) {
   double X, vt, v, chi;
-  ab_inflow_mass_flow(fl->mu, fl->lambda_f, u, &vt, &v, &chi);
+  ab_aero_inflow_mass_flow(fl->mu, fl->lambda_f, u, &vt, &v, &chi);
   X = tan(0.5 * chi);
   for (int i = 0; i < f->ns; i++) {
     double Vi = i == 0 ? vt : v;
@@ -338,7 +338,7 @@ static ab_status ph_steady(ab_ctx *ctx, ab_aero_inflow *f, const ab_aero_inflow_
   /* steady (0,1) row: V_T [L^-1 a]_1 = tau_1^0 / 2, so lambda_m = (2/sqrt 3) [L^-1 a]_1 solves momentum theory
    * u = CT_eq / (2 V_T(u)) with CT_eq = (2/sqrt 3) tau_1^0 exactly (whatever the other states); then
    * a = L(chi(u)) V(u)^-1 tau / 2 at the exact skew. */
-  AB_TRY(ab_inflow_momentum(ctx, &f->o, fl->mu, fl->lambda_f, ct_eq, &u, &it0));
+  AB_TRY(ab_aero_inflow_momentum(ctx, &f->o, fl->mu, fl->lambda_f, ct_eq, &u, &it0));
   ph_steady_map(f, fl, F, u, f->xws);
   for (int i = 0; i < f->ns; i++) x[i] = f->kg * f->xws[i];
   ph_fill(f, fl, x, f->kg * u, res);
@@ -378,7 +378,7 @@ static void ph_fill(const ab_aero_inflow *f, const ab_aero_inflow_flight *fl, co
   res->lambda_s = ls;
   res->lambda_m = lambda_m;
   res->lambda_total = fl->lambda_f + lambda_m / f->kg;
-  ab_inflow_mass_flow(fl->mu, fl->lambda_f, lambda_m / f->kg, &res->v_t, &res->v_mass, &res->chi);
+  ab_aero_inflow_mass_flow(fl->mu, fl->lambda_f, lambda_m / f->kg, &res->v_t, &res->v_mass, &res->chi);
   res->k_ground = f->kg;
 }
 
@@ -391,7 +391,7 @@ static void ph_summary(const ab_aero_inflow *f, const ab_aero_inflow_flight *fl,
   for (int it = 0; it <= f->o.max_iter; it++) {
     double vt, v, chi;
     lapack_int info;
-    ab_inflow_mass_flow(fl->mu, fl->lambda_f, u, &vt, &v, &chi);
+    ab_aero_inflow_mass_flow(fl->mu, fl->lambda_f, u, &vt, &v, &chi);
     if (fabs(chi - chi_prev) <= SKEW_EXACT) break;
     chi_prev = chi;
     ph_build(f, tan(0.5 * chi), 0, f->lbuild, 0);
@@ -432,5 +432,5 @@ cleanup:
   return st;
 }
 
-const ab_inflow_ops ab_inflow_ops_peters_he = {"peters-he", ph_setup, ph_forcing_add, ph_forcing_loads, ph_deriv,
-                                               ph_steady,   ph_eval,  ph_summary,     ph_matrices};
+const ab_aero_inflow_ops ab_aero_inflow_ops_peters_he = {
+    "peters-he", ph_setup, ph_forcing_add, ph_forcing_loads, ph_deriv, ph_steady, ph_eval, ph_summary, ph_matrices};

@@ -28,8 +28,8 @@ static ab_status uni_steady(ab_ctx *ctx, ab_aero_inflow *f, const ab_aero_inflow
   ab_status st = AB_OK;
   double u = 0.0, vt, v, chi;
   int it = 0;
-  AB_TRY(ab_inflow_momentum(ctx, &f->o, fl->mu, fl->lambda_f, F[0], &u, &it));
-  ab_inflow_mass_flow(fl->mu, fl->lambda_f, u, &vt, &v, &chi);
+  AB_TRY(ab_aero_inflow_momentum(ctx, &f->o, fl->mu, fl->lambda_f, F[0], &u, &it));
+  ab_aero_inflow_mass_flow(fl->mu, fl->lambda_f, u, &vt, &v, &chi);
   x[0] = f->kg * u;
   res->lambda_0 = res->lambda_mean = res->lambda_m = x[0];
   res->lambda_s = res->lambda_c = 0.0;
@@ -53,7 +53,7 @@ static void uni_summary(const ab_aero_inflow *f, const ab_aero_inflow_flight *fl
   double u = x[0] / f->kg;
   res->lambda_0 = res->lambda_mean = res->lambda_m = x[0];
   res->lambda_total = fl->lambda_f + u;
-  ab_inflow_mass_flow(fl->mu, fl->lambda_f, u, &res->v_t, &res->v_mass, &res->chi);
+  ab_aero_inflow_mass_flow(fl->mu, fl->lambda_f, u, &res->v_t, &res->v_mass, &res->chi);
   res->k_ground = f->kg;
 }
 
@@ -64,5 +64,5 @@ static ab_status uni_matrices(ab_ctx *ctx, const ab_aero_inflow *f, double chi, 
   return AB_OK;
 }
 
-const ab_inflow_ops ab_inflow_ops_uniform = {"uniform",  uni_setup, ab_inflow_loads3_forcing_add, ab_inflow_loads3_forcing_loads, uni_deriv,
+const ab_aero_inflow_ops ab_aero_inflow_ops_uniform = {"uniform",  uni_setup, ab_aero_inflow_loads3_forcing_add, ab_aero_inflow_loads3_forcing_loads, uni_deriv,
                                              uni_steady, uni_eval,  uni_summary,     uni_matrices};

@@ -10,89 +10,89 @@
 
 #include "export/export_impl.h"
 
-const char *const ab_exp_array_name[EXP_NARRAY] = {"freq_hz",
-                                                   "damping_ratio",
-                                                   "freq_undamped_hz",
-                                                   "M",
-                                                   "Ke",
-                                                   "Komega",
-                                                   "G",
-                                                   "C",
-                                                   "station_r",
-                                                   "station_dr",
-                                                   "chord",
-                                                   "twist",
-                                                   "ac_offset",
-                                                   "airfoil_w",
-                                                   "shape_w",
-                                                   "shape_v",
-                                                   "shape_phi",
-                                                   "slope_w",
-                                                   "slope_v",
-                                                   "node_r",
-                                                   "node_w",
-                                                   "node_v",
-                                                   "node_phi",
-                                                   "ss_A",
-                                                   "ss_B",
-                                                   "ss_C",
-                                                   "ss_D",
-                                                   "lq_r",
-                                                   "lq_dm",
-                                                   "lq_u",
-                                                   "lq_v",
-                                                   "lq_w",
-                                                   "tip_w",
-                                                   "tip_v",
-                                                   "tip_phi"};
+const char *const ab_export_array_name[EXP_NARRAY] = {"freq_hz",
+                                                      "damping_ratio",
+                                                      "freq_undamped_hz",
+                                                      "M",
+                                                      "Ke",
+                                                      "Komega",
+                                                      "G",
+                                                      "C",
+                                                      "station_r",
+                                                      "station_dr",
+                                                      "chord",
+                                                      "twist",
+                                                      "ac_offset",
+                                                      "airfoil_w",
+                                                      "shape_w",
+                                                      "shape_v",
+                                                      "shape_phi",
+                                                      "slope_w",
+                                                      "slope_v",
+                                                      "node_r",
+                                                      "node_w",
+                                                      "node_v",
+                                                      "node_phi",
+                                                      "ss_A",
+                                                      "ss_B",
+                                                      "ss_C",
+                                                      "ss_D",
+                                                      "lq_r",
+                                                      "lq_dm",
+                                                      "lq_u",
+                                                      "lq_v",
+                                                      "lq_w",
+                                                      "tip_w",
+                                                      "tip_v",
+                                                      "tip_phi"};
 
-const char *const ab_exp_num_name[EXM_NNUM] = {"blades",
-                                               "radius",
-                                               "root_offset",
-                                               "omega_ref",
-                                               "H",
-                                               "modes",
-                                               "stations",
-                                               "nodes",
-                                               "load_points",
-                                               "outputs",
-                                               "n_airfoils",
-                                               "precone_deg",
-                                               "dpsi_deg",
-                                               "revs",
-                                               "density",
-                                               "sound_speed",
-                                               "mu",
-                                               "shaft_tilt_deg",
-                                               "collective_deg",
-                                               "cyclic_c_deg",
-                                               "cyclic_s_deg",
-                                               "tip_loss_B",
-                                               "tip_loss_prandtl",
-                                               "inflow_harmonics",
-                                               "inflow_polynomials",
-                                               "ground_height",
-                                               "linear",
-                                               "cl_alpha",
-                                               "cl0",
-                                               "cd0",
-                                               "cd1",
-                                               "cd2",
-                                               "cm0",
-                                               "format_version",
-                                               "rotor_inertia",
-                                               "speed_dof",
-                                               "governor_gain",
-                                               "governor_integral",
-                                               "governor_torque_max"};
+const char *const ab_export_num_name[EXM_NNUM] = {"blades",
+                                                  "radius",
+                                                  "root_offset",
+                                                  "omega_ref",
+                                                  "H",
+                                                  "modes",
+                                                  "stations",
+                                                  "nodes",
+                                                  "load_points",
+                                                  "outputs",
+                                                  "n_airfoils",
+                                                  "precone_deg",
+                                                  "dpsi_deg",
+                                                  "revs",
+                                                  "density",
+                                                  "sound_speed",
+                                                  "mu",
+                                                  "shaft_tilt_deg",
+                                                  "collective_deg",
+                                                  "cyclic_c_deg",
+                                                  "cyclic_s_deg",
+                                                  "tip_loss_B",
+                                                  "tip_loss_prandtl",
+                                                  "inflow_harmonics",
+                                                  "inflow_polynomials",
+                                                  "ground_height",
+                                                  "linear",
+                                                  "cl_alpha",
+                                                  "cl0",
+                                                  "cd0",
+                                                  "cd1",
+                                                  "cd2",
+                                                  "cm0",
+                                                  "format_version",
+                                                  "rotor_inertia",
+                                                  "speed_dof",
+                                                  "governor_gain",
+                                                  "governor_integral",
+                                                  "governor_torque_max"};
 
-const char *const ab_exp_str_name[EXS_NSTR] = {"version", "model",     "model_sha256", "created", "units",
-                                               "frames",  "root_type", "element",      "inflow",  "content_sha256"};
+const char *const ab_export_str_name[EXS_NSTR] = {"version", "model",     "model_sha256", "created", "units",
+                                                  "frames",  "root_type", "element",      "inflow",  "content_sha256"};
 
-const char *const ab_exp_table_field[3][3] = {
+const char *const ab_export_table_field[3][3] = {
     {"alpha", "mach", "CL"}, {"alpha_cd", "mach_cd", "CD"}, {"alpha_cm", "mach_cm", "CM"}};
 
-void ab_exp_array_shape(const ab_exp *e, int k, int *rows, int *cols, int *is_vec) {
+void ab_export_array_shape(const ab_exp *e, int k, int *rows, int *cols, int *is_vec) {
   int r = 0, c = 1, v = 1;
   switch (k) {
     case EXP_FREQ_HZ:
@@ -168,7 +168,7 @@ static void free_names(char **s, int n) {
   ab_free(s);
 }
 
-void ab_exp_clear(ab_exp *e) {
+void ab_export_clear(ab_exp *e) {
   if (!e) return;
   for (int k = 0; k < EXP_NARRAY; k++) ab_free(e->arr[k]);
   for (int k = 0; k < EXS_NSTR; k++) ab_free(e->str[k]);
@@ -186,11 +186,11 @@ void ab_exp_clear(ab_exp *e) {
   memset(e, 0, sizeof *e);
 }
 
-ab_status ab_exp_alloc(ab_ctx *ctx, ab_exp *e) {
+ab_status ab_export_alloc(ab_ctx *ctx, ab_exp *e) {
   ab_status st = AB_OK;
   for (int k = 0; k < EXP_NARRAY; k++) {
     int r, c, v;
-    ab_exp_array_shape(e, k, &r, &c, &v);
+    ab_export_array_shape(e, k, &r, &c, &v);
     AB_ALLOC(e->arr[k], (size_t)r * (size_t)c + 1);
   }
   AB_ALLOC(e->st_airfoil, e->ns);
@@ -203,7 +203,7 @@ cleanup:
 
 static int count_ok(double v, int lo, int hi) { return isfinite(v) && v == floor(v) && v >= lo && v <= hi; }
 
-ab_status ab_exp_sizes_from_meta(ab_ctx *ctx, ab_exp *e, const char *path, int min_bytes) {
+ab_status ab_export_sizes_from_meta(ab_ctx *ctx, ab_exp *e, const char *path, int min_bytes) {
   ab_status st = AB_OK;
   static const struct {
     int k, lo, hi;
@@ -217,7 +217,7 @@ ab_status ab_exp_sizes_from_meta(ab_ctx *ctx, ab_exp *e, const char *path, int m
   for (size_t i = 0; i < sizeof lim / sizeof lim[0]; i++)
     AB_CHECK(count_ok(e->num[lim[i].k], lim[i].lo, lim[i].hi), AB_E_INPUT,
              "%s: meta.%s = %g is not a count in %d..%d: not a valid aeroblade export (corrupt or truncated?)", path,
-             ab_exp_num_name[lim[i].k], e->num[lim[i].k], lim[i].lo, lim[i].hi);
+             ab_export_num_name[lim[i].k], e->num[lim[i].k], lim[i].lo, lim[i].hi);
   e->n = (int)e->num[EXM_MODES];
   e->ns = (int)e->num[EXM_STATIONS];
   e->nn = (int)e->num[EXM_NODES];
@@ -228,7 +228,7 @@ ab_status ab_exp_sizes_from_meta(ab_ctx *ctx, ab_exp *e, const char *path, int m
     double total = 0.0;
     for (int k = 0; k < EXP_NARRAY; k++) {
       int r, c, v;
-      ab_exp_array_shape(e, k, &r, &c, &v);
+      ab_export_array_shape(e, k, &r, &c, &v);
       total += (double)r * (double)c;
     }
     AB_CHECK(total * min_bytes <= (double)e->file_bytes, AB_E_INPUT,
@@ -240,16 +240,16 @@ cleanup:
   return st;
 }
 
-ab_status ab_exp_validate(ab_ctx *ctx, const ab_exp *e, const char *path) {
+ab_status ab_export_validate(ab_ctx *ctx, const ab_exp *e, const char *path) {
   ab_status st = AB_OK;
   for (int k = 0; k < EXM_NNUM; k++)
-    AB_CHECK(isfinite(e->num[k]), AB_E_INPUT, "%s: meta.%s is not a finite number", path, ab_exp_num_name[k]);
+    AB_CHECK(isfinite(e->num[k]), AB_E_INPUT, "%s: meta.%s is not a finite number", path, ab_export_num_name[k]);
   for (int k = 0; k < EXP_NARRAY; k++) {
     int r, c, v;
-    ab_exp_array_shape(e, k, &r, &c, &v);
+    ab_export_array_shape(e, k, &r, &c, &v);
     for (size_t i = 0; i < (size_t)r * (size_t)c; i++)
       AB_CHECK(isfinite(e->arr[k][i]), AB_E_INPUT, "%s: item '%s' entry %zu is not a finite number", path,
-               ab_exp_array_name[k], i + 1);
+               ab_export_array_name[k], i + 1);
   }
   const double R = e->num[EXM_RADIUS], r0 = e->num[EXM_ROOT_OFFSET];
   AB_CHECK(R > 0.0 && r0 >= 0.0 && r0 < R, AB_E_INPUT,
@@ -272,13 +272,13 @@ ab_status ab_exp_validate(ab_ctx *ctx, const ab_exp *e, const char *path) {
       const ab_exp_table *t = &e->af[i].t[b];
       for (int j = 1; j < t->n_alpha; j++)
         AB_CHECK(t->alpha[j] > t->alpha[j - 1], AB_E_INPUT, "%s: airfoils '%s' %s: alpha must increase (entry %d)",
-                 path, e->af[i].name, ab_exp_table_field[b][0], j + 1);
+                 path, e->af[i].name, ab_export_table_field[b][0], j + 1);
       for (int j = 1; j < t->n_mach; j++)
         AB_CHECK(t->mach[j] > t->mach[j - 1], AB_E_INPUT, "%s: airfoils '%s' %s: Mach must increase (entry %d)", path,
-                 e->af[i].name, ab_exp_table_field[b][1], j + 1);
+                 e->af[i].name, ab_export_table_field[b][1], j + 1);
       for (int j = 0; j < t->n_alpha * t->n_mach; j++)
         AB_CHECK(isfinite(t->val[j]), AB_E_INPUT, "%s: airfoils '%s' %s: entry %d is not finite", path, e->af[i].name,
-                 ab_exp_table_field[b][2], j + 1);
+                 ab_export_table_field[b][2], j + 1);
     }
   for (int k = 0; k < e->ns && !so; k++) {
     int in = e->num[EXM_LINEAR] != 0.0, out = in;
@@ -385,7 +385,7 @@ static int dstr(ab_ctx *ctx, dbuf *b, const char *s) {
   return dnum(ctx, b, &len, 1) && (!s || dput(ctx, b, s, strlen(s)));
 }
 
-ab_status ab_exp_digest(ab_ctx *ctx, const ab_exp *e, char hex[65]) {
+ab_status ab_export_digest(ab_ctx *ctx, const ab_exp *e, char hex[65]) {
   ab_status st = AB_OK;
   dbuf b = {NULL, 0, 0};
   int ok = dnum(ctx, &b, e->num, EXM_NNUM);
@@ -393,7 +393,7 @@ ab_status ab_exp_digest(ab_ctx *ctx, const ab_exp *e, char hex[65]) {
     if (k != EXS_CONTENT_SHA256) ok = dstr(ctx, &b, e->str[k]);
   for (int k = 0; ok && k < EXP_NARRAY; k++) {
     int r, c, v;
-    ab_exp_array_shape(e, k, &r, &c, &v);
+    ab_export_array_shape(e, k, &r, &c, &v);
     ok = dnum(ctx, &b, e->arr[k], (size_t)r * (size_t)c);
   }
   for (int k = 0; ok && k < e->ns; k++) ok = dstr(ctx, &b, e->st_airfoil[k]) && dstr(ctx, &b, e->st_airfoil_out[k]);
@@ -413,10 +413,10 @@ cleanup:
   return st;
 }
 
-ab_status ab_exp_check_digest(ab_ctx *ctx, const ab_exp *e, const char *path) {
+ab_status ab_export_check_digest(ab_ctx *ctx, const ab_exp *e, const char *path) {
   ab_status st = AB_OK;
   char hex[65];
-  AB_TRY(ab_exp_digest(ctx, e, hex));
+  AB_TRY(ab_export_digest(ctx, e, hex));
   AB_CHECK(e->str[EXS_CONTENT_SHA256] && strcmp(hex, e->str[EXS_CONTENT_SHA256]) == 0, AB_E_INPUT,
            "%s: content check failed: meta.content_sha256 does not match the data (the file was modified or corrupted "
            "after export)",
@@ -426,7 +426,7 @@ cleanup:
 }
 
 /* JSON when the first non-blank byte is '{', otherwise MAT v5 (whose 116-byte text header starts "MATLAB 5.0"). */
-ab_status ab_exp_read(ab_ctx *ctx, const char *path, ab_exp *e) {
+ab_status ab_export_read(ab_ctx *ctx, const char *path, ab_exp *e) {
   ab_status st = AB_OK;
   char *text = NULL;
   FILE *f = NULL;
@@ -450,16 +450,16 @@ ab_status ab_exp_read(ab_ctx *ctx, const char *path, ab_exp *e) {
   size_t i = 0;
   while (i < (size_t)n && (text[i] == ' ' || text[i] == '\t' || text[i] == '\n' || text[i] == '\r')) i++;
   if (i < (size_t)n && text[i] == '{') {
-    AB_TRY(ab_exp_read_json(ctx, path, text, (size_t)n, e));
+    AB_TRY(ab_export_read_json(ctx, path, text, (size_t)n, e));
   } else {
     AB_CHECK(n >= 128, AB_E_INPUT,
              "%s: %ld bytes, neither JSON nor a MAT v5 file (truncated?): not an aeroblade export", path, n);
-    AB_TRY(ab_exp_read_mat(ctx, path, e));
+    AB_TRY(ab_export_read_mat(ctx, path, e));
   }
 cleanup:
   if (f) fclose(f);
   ab_free(text);
-  if (st != AB_OK) ab_exp_clear(e);
+  if (st != AB_OK) ab_export_clear(e);
   return st;
 }
 
@@ -468,9 +468,9 @@ ab_status ab_coupling_lti_write(ab_ctx *ctx, const ab_coupling_lti *lti, const c
   AB_CHECK(lti && path, AB_E_USAGE, "ab_coupling_lti_write: NULL argument");
   const size_t n = strlen(path);
   if (n > 4 && strcmp(path + n - 4, ".mat") == 0)
-    AB_TRY(ab_exp_lti_write_mat(ctx, lti, model_path, path));
+    AB_TRY(ab_export_lti_write_mat(ctx, lti, model_path, path));
   else
-    AB_TRY(ab_exp_lti_write_json(ctx, lti, model_path, path));
+    AB_TRY(ab_export_lti_write_json(ctx, lti, model_path, path));
 cleanup:
   return st;
 }

@@ -76,7 +76,7 @@ static double section_twist(const ab_input_sections *t, double r) {
 
 static const char *const output_names[6] = {"tip_w", "tip_v", "tip_phi", "tip_w_dot", "tip_v_dot", "tip_phi_dot"};
 
-ab_status ab_exp_build(ab_ctx *ctx, const ab_input_model *model, const ab_coupling_export_opts *opts, ab_exp *e) {
+ab_status ab_export_build(ab_ctx *ctx, const ab_input_model *model, const ab_coupling_export_opts *opts, ab_exp *e) {
   ab_status st = AB_OK;
   ab_coupling_blade *bl = NULL;
   ab_aero_airfoil_set *afset = NULL;
@@ -113,7 +113,7 @@ ab_status ab_exp_build(ab_ctx *ctx, const ab_input_model *model, const ab_coupli
   e->naf = so || model->aero.has_linear ? 0 : model->aero.n_airfoils;
   AB_CHECK(so || ab_aero_be_station_count(be) == e->ns, AB_E_INTERNAL, "export: %d blade-element stations, %d reduced",
            ab_aero_be_station_count(be), e->ns);
-  AB_TRY(ab_exp_alloc(ctx, e));
+  AB_TRY(ab_export_alloc(ctx, e));
 
   /* meta */
   double *num = e->num;
@@ -331,7 +331,7 @@ cleanup:
   ab_aero_be_destroy(&be);
   ab_aero_airfoil_set_destroy(&afset);
   ab_coupling_blade_destroy(&bl);
-  if (st != AB_OK) ab_exp_clear(e);
+  if (st != AB_OK) ab_export_clear(e);
   return st;
 }
 
@@ -346,12 +346,12 @@ ab_status ab_coupling_export_write(ab_ctx *ctx, const ab_input_model *model, con
     o = *opts;
   else
     ab_coupling_export_opts_default(&o);
-  AB_TRY(ab_exp_build(ctx, model, &o, &e));
+  AB_TRY(ab_export_build(ctx, model, &o, &e));
   e.lti = o.linear;
   if (o.format == AB_COUPLING_EXPORT_JSON)
-    AB_TRY(ab_exp_write_json(ctx, &e, path));
+    AB_TRY(ab_export_write_json(ctx, &e, path));
   else
-    AB_TRY(ab_exp_write_mat(ctx, &e, path));
+    AB_TRY(ab_export_write_mat(ctx, &e, path));
   if (info) {
     info->modes = e.n;
     info->states = 2 * e.n;
@@ -360,6 +360,6 @@ ab_status ab_coupling_export_write(ab_ctx *ctx, const ab_input_model *model, con
     info->outputs = e.p;
   }
 cleanup:
-  ab_exp_clear(&e);
+  ab_export_clear(&e);
   return st;
 }

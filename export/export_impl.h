@@ -136,21 +136,21 @@ typedef struct ab_exp {
 } ab_exp;
 
 /* Names (file keys) and shapes. */
-extern const char *const ab_exp_array_name[EXP_NARRAY];
-extern const char *const ab_exp_num_name[EXM_NNUM];
-extern const char *const ab_exp_str_name[EXS_NSTR];
-extern const char *const ab_exp_table_field[3][3]; /* [CL/CD/CM][alpha, mach, values] */
+extern const char *const ab_export_array_name[EXP_NARRAY];
+extern const char *const ab_export_num_name[EXM_NNUM];
+extern const char *const ab_export_str_name[EXS_NSTR];
+extern const char *const ab_export_table_field[3][3]; /* [CL/CD/CM][alpha, mach, values] */
 /* rows / cols of array k for the sizes in e; *is_vec = 1 for a vector (cols = 1). */
-void ab_exp_array_shape(const ab_exp *e, int k, int *rows, int *cols, int *is_vec);
+void ab_export_array_shape(const ab_exp *e, int k, int *rows, int *cols, int *is_vec);
 
 /* Allocate all arrays and name lists for the sizes e->n, ns, nn, nl, p, naf (zeroed). */
-ab_status ab_exp_alloc(ab_ctx *ctx, ab_exp *e);
-void ab_exp_clear(ab_exp *e);
+ab_status ab_export_alloc(ab_ctx *ctx, ab_exp *e);
+void ab_export_clear(ab_exp *e);
 /* Sizes from the numeric meta (validated: bounds of a sane export, and no more numbers than the file can hold
  * at min_bytes bytes per number when e->file_bytes is set); `path` for messages. */
-ab_status ab_exp_sizes_from_meta(ab_ctx *ctx, ab_exp *e, const char *path, int min_bytes);
+ab_status ab_export_sizes_from_meta(ab_ctx *ctx, ab_exp *e, const char *path, int min_bytes);
 /* Content checks after reading (finite numbers, increasing stations, table grids): `path` for messages. */
-ab_status ab_exp_validate(ab_ctx *ctx, const ab_exp *e, const char *path);
+ab_status ab_export_validate(ab_ctx *ctx, const ab_exp *e, const char *path);
 
 /* The linear model's items under names prefixed by `prefix` ("lti_" in an export, "" in a linearize file): add them
  * to the JSON object (0: out of memory) / write them to the open MAT file (0: failure). */
@@ -159,29 +159,29 @@ ab_status ab_exp_validate(ab_ctx *ctx, const ab_exp *e, const char *path);
   "time-averaged over the periodic orbit when averaged is true, exact (hover of an axisymmetric rotor) otherwise"
 #define AB_LTI_UNITS "SI: inputs u v w m/s, p q r rad/s, controls rad; outputs N, N m, rad; states modal, 1/s"
 struct cJSON;
-int ab_exp_lti_json(struct cJSON *obj, const ab_coupling_lti *L, const char *prefix, const char *model_path);
-int ab_exp_lti_mat(ab_ctx *ctx, void *mat, const ab_coupling_lti *L, const char *prefix, const char *model_path);
-ab_status ab_exp_lti_write_json(ab_ctx *ctx, const ab_coupling_lti *L, const char *model_path, const char *path);
-ab_status ab_exp_lti_write_mat(ab_ctx *ctx, const ab_coupling_lti *L, const char *model_path, const char *path);
+int ab_export_lti_json(struct cJSON *obj, const ab_coupling_lti *L, const char *prefix, const char *model_path);
+int ab_export_lti_mat(ab_ctx *ctx, void *mat, const ab_coupling_lti *L, const char *prefix, const char *model_path);
+ab_status ab_export_lti_write_json(ab_ctx *ctx, const ab_coupling_lti *L, const char *model_path, const char *path);
+ab_status ab_export_lti_write_mat(ab_ctx *ctx, const ab_coupling_lti *L, const char *model_path, const char *path);
 
 /* SHA-256 over the whole content (every number as its 8 IEEE bytes, every string with its length, in file
  * order; meta.content_sha256 itself excluded): the writers store it, the readers check it, so a flipped byte
  * in a number or a name is reported instead of loaded. */
-ab_status ab_exp_digest(ab_ctx *ctx, const ab_exp *e, char hex[65]);
+ab_status ab_export_digest(ab_ctx *ctx, const ab_exp *e, char hex[65]);
 /* Reader side: compare the stored digest with the content's (AB_E_INPUT on mismatch). */
-ab_status ab_exp_check_digest(ab_ctx *ctx, const ab_exp *e, const char *path);
+ab_status ab_export_check_digest(ab_ctx *ctx, const ab_exp *e, const char *path);
 
-ab_status ab_exp_write_json(ab_ctx *ctx, const ab_exp *e, const char *path);
-ab_status ab_exp_read_json(ab_ctx *ctx, const char *path, const char *text, size_t len, ab_exp *e);
-ab_status ab_exp_write_mat(ab_ctx *ctx, const ab_exp *e, const char *path);
-ab_status ab_exp_read_mat(ab_ctx *ctx, const char *path, ab_exp *e);
+ab_status ab_export_write_json(ab_ctx *ctx, const ab_exp *e, const char *path);
+ab_status ab_export_read_json(ab_ctx *ctx, const char *path, const char *text, size_t len, ab_exp *e);
+ab_status ab_export_write_mat(ab_ctx *ctx, const ab_exp *e, const char *path);
+ab_status ab_export_read_mat(ab_ctx *ctx, const char *path, ab_exp *e);
 /* Structural check of a MAT v5 file (export/mat5_check.c): every element self-consistent, so that libmatio
  * can read it without trusting a corrupt count. AB_E_INPUT with the byte offset of the first problem. */
-ab_status ab_exp_mat5_check(ab_ctx *ctx, const char *path);
-ab_status ab_exp_mat5_check_buffer(ab_ctx *ctx, const char *path, const unsigned char *b, size_t n);
+ab_status ab_export_mat5_check(ab_ctx *ctx, const char *path);
+ab_status ab_export_mat5_check_buffer(ab_ctx *ctx, const char *path, const unsigned char *b, size_t n);
 /* Read any export (JSON or MAT by content). */
-ab_status ab_exp_read(ab_ctx *ctx, const char *path, ab_exp *e);
+ab_status ab_export_read(ab_ctx *ctx, const char *path, ab_exp *e);
 /* Build the export of a model (export.c). */
-ab_status ab_exp_build(ab_ctx *ctx, const ab_input_model *model, const ab_coupling_export_opts *opts, ab_exp *e);
+ab_status ab_export_build(ab_ctx *ctx, const ab_input_model *model, const ab_coupling_export_opts *opts, ab_exp *e);
 
 #endif

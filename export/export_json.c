@@ -89,38 +89,38 @@ cleanup:
   return st;
 }
 
-ab_status ab_exp_write_json(ab_ctx *ctx, const ab_exp *e, const char *path) {
+ab_status ab_export_write_json(ab_ctx *ctx, const ab_exp *e, const char *path) {
   ab_status st = AB_OK;
   cJSON *root = cJSON_CreateObject(), *meta = cJSON_CreateObject(), *afs = cJSON_CreateObject();
   char hex[65];
   int ok = root && meta && afs;
-  AB_TRY(ab_exp_digest(ctx, e, hex));
+  AB_TRY(ab_export_digest(ctx, e, hex));
   for (int k = 0; ok && k < EXS_NSTR; k++)
-    ok = add(meta, ab_exp_str_name[k], cJSON_CreateString(k == EXS_CONTENT_SHA256 ? hex : e->str[k]));
-  for (int k = 0; ok && k < EXM_NNUM; k++) ok = add(meta, ab_exp_num_name[k], json_num(e->num[k]));
+    ok = add(meta, ab_export_str_name[k], cJSON_CreateString(k == EXS_CONTENT_SHA256 ? hex : e->str[k]));
+  for (int k = 0; ok && k < EXM_NNUM; k++) ok = add(meta, ab_export_num_name[k], json_num(e->num[k]));
   if (ok) {
     ok = add(root, "meta", meta);
     meta = NULL;
   }
   for (int k = 0; ok && k < EXP_NARRAY; k++) {
     int r, c, v;
-    ab_exp_array_shape(e, k, &r, &c, &v);
-    ok = add(root, ab_exp_array_name[k], v ? json_vec(e->arr[k], r) : json_mat(e->arr[k], r, c));
+    ab_export_array_shape(e, k, &r, &c, &v);
+    ok = add(root, ab_export_array_name[k], v ? json_vec(e->arr[k], r) : json_mat(e->arr[k], r, c));
     if (ok && k == EXP_AC_OFFSET) {
       ok = add(root, "airfoil", json_strs(e->st_airfoil, e->ns)) &&
            add(root, "airfoil_out", json_strs(e->st_airfoil_out, e->ns));
     }
   }
   ok = ok && add(root, "ss_outputs", json_strs(e->outputs, e->p));
-  if (ok && e->lti) ok = ab_exp_lti_json(root, e->lti, "lti_", e->str[EXS_MODEL]);
+  if (ok && e->lti) ok = ab_export_lti_json(root, e->lti, "lti_", e->str[EXS_MODEL]);
   for (int i = 0; ok && i < e->naf; i++) {
     cJSON *a = cJSON_CreateObject();
     ok = a != NULL;
     for (int b = 0; ok && b < 3; b++) {
       const ab_exp_table *t = &e->af[i].t[b];
-      ok = add(a, ab_exp_table_field[b][0], json_vec(t->alpha, t->n_alpha)) &&
-           add(a, ab_exp_table_field[b][1], json_vec(t->mach, t->n_mach)) &&
-           add(a, ab_exp_table_field[b][2], json_mat(t->val, t->n_alpha, t->n_mach));
+      ok = add(a, ab_export_table_field[b][0], json_vec(t->alpha, t->n_alpha)) &&
+           add(a, ab_export_table_field[b][1], json_vec(t->mach, t->n_mach)) &&
+           add(a, ab_export_table_field[b][2], json_mat(t->val, t->n_alpha, t->n_mach));
     }
     if (ok)
       ok = add(afs, e->af[i].name, a);
@@ -228,26 +228,27 @@ cleanup:
 static ab_status read_table(ab_ctx *ctx, const char *path, const cJSON *a, const char *owner, int b, ab_exp_table *t) {
   ab_status st = AB_OK;
   const cJSON *m, *row;
-  AB_TRY(array_len(ctx, path, a, owner, ab_exp_table_field[b][0], &t->n_alpha));
-  AB_TRY(array_len(ctx, path, a, owner, ab_exp_table_field[b][1], &t->n_mach));
+  AB_TRY(array_len(ctx, path, a, owner, ab_export_table_field[b][0], &t->n_alpha));
+  AB_TRY(array_len(ctx, path, a, owner, ab_export_table_field[b][1], &t->n_mach));
   AB_ALLOC(t->alpha, t->n_alpha);
   AB_ALLOC(t->mach, t->n_mach);
   AB_ALLOC(t->val, (size_t)t->n_alpha * (size_t)t->n_mach);
-  AB_TRY(read_vec(ctx, path, a, owner, ab_exp_table_field[b][0], t->n_alpha, t->alpha));
-  AB_TRY(read_vec(ctx, path, a, owner, ab_exp_table_field[b][1], t->n_mach, t->mach));
-  AB_TRY(get_item(ctx, path, a, owner, ab_exp_table_field[b][2], &m));
+  AB_TRY(read_vec(ctx, path, a, owner, ab_export_table_field[b][0], t->n_alpha, t->alpha));
+  AB_TRY(read_vec(ctx, path, a, owner, ab_export_table_field[b][1], t->n_mach, t->mach));
+  AB_TRY(get_item(ctx, path, a, owner, ab_export_table_field[b][2], &m));
   AB_CHECK(cJSON_IsArray(m) && cJSON_GetArraySize(m) == t->n_alpha, AB_E_INPUT,
-           "%s: item '%s.%s' must be a %d x %d table (alpha x Mach)", path, owner, ab_exp_table_field[b][2], t->n_alpha,
-           t->n_mach);
+           "%s: item '%s.%s' must be a %d x %d table (alpha x Mach)", path, owner, ab_export_table_field[b][2],
+           t->n_alpha, t->n_mach);
   int i = 0;
   cJSON_ArrayForEach(row, m) {
     AB_CHECK(cJSON_IsArray(row) && cJSON_GetArraySize(row) == t->n_mach, AB_E_INPUT,
-             "%s: item '%s.%s' row %d must hold %d numbers", path, owner, ab_exp_table_field[b][2], i + 1, t->n_mach);
+             "%s: item '%s.%s' row %d must hold %d numbers", path, owner, ab_export_table_field[b][2], i + 1,
+             t->n_mach);
     int j = 0;
     const cJSON *x;
     cJSON_ArrayForEach(x, row) {
       AB_CHECK(cJSON_IsNumber(x), AB_E_INPUT, "%s: item '%s.%s' (%d, %d) is not a number", path, owner,
-               ab_exp_table_field[b][2], i + 1, j + 1);
+               ab_export_table_field[b][2], i + 1, j + 1);
       t->val[(size_t)i * (size_t)t->n_mach + (size_t)j++] = x->valuedouble;
     }
     i++;
@@ -263,7 +264,7 @@ static int line_of(const char *text, size_t at) {
   return line;
 }
 
-ab_status ab_exp_read_json(ab_ctx *ctx, const char *path, const char *text, size_t len, ab_exp *e) {
+ab_status ab_export_read_json(ab_ctx *ctx, const char *path, const char *text, size_t len, ab_exp *e) {
   ab_status st = AB_OK;
   const char *end = NULL;
   cJSON *root = cJSON_ParseWithLengthOpts(text, len, &end, 0);
@@ -279,33 +280,34 @@ ab_status ab_exp_read_json(ab_ctx *ctx, const char *path, const char *text, size
   AB_CHECK(cJSON_IsObject(meta), AB_E_INPUT, "%s: item 'meta' must be an object", path);
   for (int k = 0; k < EXM_NNUM; k++) {
     const cJSON *x;
-    if (k > EXM_FORMAT_VERSION && !cJSON_GetObjectItemCaseSensitive(meta, ab_exp_num_name[k])) {
+    if (k > EXM_FORMAT_VERSION && !cJSON_GetObjectItemCaseSensitive(meta, ab_export_num_name[k])) {
       e->num[k] = 0.0; /* optional: an export written before the item existed */
       continue;
     }
-    AB_TRY(get_item(ctx, path, meta, "meta", ab_exp_num_name[k], &x));
-    AB_CHECK(cJSON_IsNumber(x), AB_E_INPUT, "%s: meta.%s must be a number", path, ab_exp_num_name[k]);
+    AB_TRY(get_item(ctx, path, meta, "meta", ab_export_num_name[k], &x));
+    AB_CHECK(cJSON_IsNumber(x), AB_E_INPUT, "%s: meta.%s must be a number", path, ab_export_num_name[k]);
     e->num[k] = x->valuedouble;
   }
   AB_CHECK(e->num[EXM_FORMAT_VERSION] == AB_EXPORT_FORMAT_VERSION, AB_E_INPUT,
            "%s: export format version %g, this runtime reads version %d", path, e->num[EXM_FORMAT_VERSION],
            AB_EXPORT_FORMAT_VERSION);
-  AB_TRY(ab_exp_sizes_from_meta(ctx, e, path, 2));
-  AB_TRY(ab_exp_alloc(ctx, e));
+  AB_TRY(ab_export_sizes_from_meta(ctx, e, path, 2));
+  AB_TRY(ab_export_alloc(ctx, e));
   for (int k = 0; k < EXS_NSTR; k++) {
     const cJSON *x;
-    AB_TRY(get_item(ctx, path, meta, "meta", ab_exp_str_name[k], &x));
-    AB_CHECK(cJSON_IsString(x) && x->valuestring, AB_E_INPUT, "%s: meta.%s must be a string", path, ab_exp_str_name[k]);
+    AB_TRY(get_item(ctx, path, meta, "meta", ab_export_str_name[k], &x));
+    AB_CHECK(cJSON_IsString(x) && x->valuestring, AB_E_INPUT, "%s: meta.%s must be a string", path,
+             ab_export_str_name[k]);
     e->str[k] = ab_strdup(ctx, x->valuestring);
     AB_CHECK(e->str[k], AB_E_NOMEM, "out of memory");
   }
   for (int k = 0; k < EXP_NARRAY; k++) {
     int r, c, v;
-    ab_exp_array_shape(e, k, &r, &c, &v);
+    ab_export_array_shape(e, k, &r, &c, &v);
     if (v)
-      AB_TRY(read_vec(ctx, path, root, NULL, ab_exp_array_name[k], r, e->arr[k]));
+      AB_TRY(read_vec(ctx, path, root, NULL, ab_export_array_name[k], r, e->arr[k]));
     else
-      AB_TRY(read_mat(ctx, path, root, ab_exp_array_name[k], r, c, e->arr[k]));
+      AB_TRY(read_mat(ctx, path, root, ab_export_array_name[k], r, c, e->arr[k]));
   }
   AB_TRY(read_strs(ctx, path, root, "airfoil", e->ns, e->st_airfoil));
   AB_TRY(read_strs(ctx, path, root, "airfoil_out", e->ns, e->st_airfoil_out));
@@ -325,8 +327,8 @@ ab_status ab_exp_read_json(ab_ctx *ctx, const char *path, const char *text, size
       i++;
     }
   }
-  AB_TRY(ab_exp_check_digest(ctx, e, path));
-  AB_TRY(ab_exp_validate(ctx, e, path));
+  AB_TRY(ab_export_check_digest(ctx, e, path));
+  AB_TRY(ab_export_validate(ctx, e, path));
 cleanup:
   cJSON_Delete(root);
   return st;
@@ -355,7 +357,7 @@ static cJSON *json_cm(const double *v, int m, int n) {
   return a;
 }
 
-int ab_exp_lti_json(cJSON *obj, const ab_coupling_lti *L, const char *prefix, const char *model_path) {
+int ab_export_lti_json(cJSON *obj, const ab_coupling_lti *L, const char *prefix, const char *model_path) {
   char key[64];
   const char *in[AB_COUPLING_LTI_NIN_MAX], *out[AB_COUPLING_LTI_NOUT];
   const char *states[512];
@@ -387,10 +389,10 @@ int ab_exp_lti_json(cJSON *obj, const ab_coupling_lti *L, const char *prefix, co
   return ok;
 }
 
-ab_status ab_exp_lti_write_json(ab_ctx *ctx, const ab_coupling_lti *L, const char *model_path, const char *path) {
+ab_status ab_export_lti_write_json(ab_ctx *ctx, const ab_coupling_lti *L, const char *model_path, const char *path) {
   ab_status st = AB_OK;
   cJSON *root = cJSON_CreateObject();
-  AB_CHECK(root && ab_exp_lti_json(root, L, "", model_path), AB_E_NOMEM,
+  AB_CHECK(root && ab_export_lti_json(root, L, "", model_path), AB_E_NOMEM,
            "linearize: out of memory building the JSON document");
   AB_TRY(write_doc(ctx, root, path));
 cleanup:

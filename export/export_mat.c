@@ -151,7 +151,7 @@ static int setf(matvar_t *s, const char *field, size_t index, matvar_t *var) {
   return 1;
 }
 
-ab_status ab_exp_write_mat(ab_ctx *ctx, const ab_exp *e, const char *path) {
+ab_status ab_export_write_mat(ab_ctx *ctx, const ab_exp *e, const char *path) {
   ab_status st = AB_OK;
   char tmp[4096];
   mat_t *mat = NULL;
@@ -160,7 +160,7 @@ ab_status ab_exp_write_mat(ab_ctx *ctx, const ab_exp *e, const char *path) {
   char hex[65];
   const int nerr0 = ab_ctx_error_count(ctx);
   AB_TRY(matio_load(ctx, path));
-  AB_TRY(ab_exp_digest(ctx, e, hex));
+  AB_TRY(ab_export_digest(ctx, e, hex));
   AB_TRY(ab_atomic_tmpname(ctx, path, tmp, sizeof tmp));
   mat = Mat_CreateVer(tmp, "MATLAB 5.0 MAT-file, written by aeroblade (reduced blade export, docs/export-format.md)",
                       MAT_FT_MAT5);
@@ -170,13 +170,13 @@ ab_status ab_exp_write_mat(ab_ctx *ctx, const ab_exp *e, const char *path) {
   {
     size_t dims[2] = {1, 1};
     int nf = 0;
-    for (int k = 0; k < EXS_NSTR; k++) fields[nf++] = ab_exp_str_name[k];
-    for (int k = 0; k < EXM_NNUM; k++) fields[nf++] = ab_exp_num_name[k];
+    for (int k = 0; k < EXS_NSTR; k++) fields[nf++] = ab_export_str_name[k];
+    for (int k = 0; k < EXM_NNUM; k++) fields[nf++] = ab_export_num_name[k];
     matvar_t *meta = Mat_VarCreateStruct("meta", 2, dims, fields, (unsigned)nf);
     ok = meta != NULL;
     for (int k = 0; ok && k < EXS_NSTR; k++)
-      ok = setf(meta, ab_exp_str_name[k], 0, mat_string(NULL, k == EXS_CONTENT_SHA256 ? hex : e->str[k]));
-    for (int k = 0; ok && k < EXM_NNUM; k++) ok = setf(meta, ab_exp_num_name[k], 0, mat_scalar(NULL, e->num[k]));
+      ok = setf(meta, ab_export_str_name[k], 0, mat_string(NULL, k == EXS_CONTENT_SHA256 ? hex : e->str[k]));
+    for (int k = 0; ok && k < EXM_NNUM; k++) ok = setf(meta, ab_export_num_name[k], 0, mat_scalar(NULL, e->num[k]));
     if (ok)
       ok = put(mat, meta);
     else
@@ -184,28 +184,28 @@ ab_status ab_exp_write_mat(ab_ctx *ctx, const ab_exp *e, const char *path) {
   }
   for (int k = 0; ok && k < EXP_NARRAY; k++) {
     int r, c, v;
-    ab_exp_array_shape(e, k, &r, &c, &v);
-    ok = put(mat, mat_double(ctx, ab_exp_array_name[k], e->arr[k], r, c));
+    ab_export_array_shape(e, k, &r, &c, &v);
+    ok = put(mat, mat_double(ctx, ab_export_array_name[k], e->arr[k], r, c));
     if (ok && k == EXP_AC_OFFSET)
       ok = put(mat, mat_cellstr("airfoil", e->st_airfoil, e->ns)) &&
            put(mat, mat_cellstr("airfoil_out", e->st_airfoil_out, e->ns));
   }
   ok = ok && put(mat, mat_cellstr("ss_outputs", e->outputs, e->p));
-  if (ok && e->lti) ok = ab_exp_lti_mat(ctx, mat, e->lti, "lti_", e->str[EXS_MODEL]);
+  if (ok && e->lti) ok = ab_export_lti_mat(ctx, mat, e->lti, "lti_", e->str[EXS_MODEL]);
   if (ok) {
     size_t dims[2] = {1, (size_t)e->naf};
     const char *af_fields[10] = {"name"};
     for (int b = 0; b < 3; b++)
-      for (int f = 0; f < 3; f++) af_fields[1 + 3 * b + f] = ab_exp_table_field[b][f];
+      for (int f = 0; f < 3; f++) af_fields[1 + 3 * b + f] = ab_export_table_field[b][f];
     matvar_t *afs = Mat_VarCreateStruct("airfoils", 2, dims, af_fields, 10);
     ok = afs != NULL;
     for (int i = 0; ok && i < e->naf; i++) {
       ok = setf(afs, "name", (size_t)i, mat_string(NULL, e->af[i].name));
       for (int b = 0; ok && b < 3; b++) {
         const ab_exp_table *t = &e->af[i].t[b];
-        ok = setf(afs, ab_exp_table_field[b][0], (size_t)i, mat_double(ctx, NULL, t->alpha, t->n_alpha, 1)) &&
-             setf(afs, ab_exp_table_field[b][1], (size_t)i, mat_double(ctx, NULL, t->mach, t->n_mach, 1)) &&
-             setf(afs, ab_exp_table_field[b][2], (size_t)i, mat_double(ctx, NULL, t->val, t->n_alpha, t->n_mach));
+        ok = setf(afs, ab_export_table_field[b][0], (size_t)i, mat_double(ctx, NULL, t->alpha, t->n_alpha, 1)) &&
+             setf(afs, ab_export_table_field[b][1], (size_t)i, mat_double(ctx, NULL, t->mach, t->n_mach, 1)) &&
+             setf(afs, ab_export_table_field[b][2], (size_t)i, mat_double(ctx, NULL, t->val, t->n_alpha, t->n_mach));
       }
     }
     if (ok)
@@ -235,8 +235,8 @@ ab_status ab_exp_write_mat(ab_ctx *ctx, const ab_exp *e, const char *path) {
       st = AB_ERR(ctx, AB_E_NOMEM, "out of memory");
       goto cleanup;
     }
-    rs = ab_exp_read_mat(scratch, tmp, &back);
-    ab_exp_clear(&back);
+    rs = ab_export_read_mat(scratch, tmp, &back);
+    ab_export_clear(&back);
     ab_ctx_destroy(&scratch);
     AB_CHECK(rs != AB_E_NOMEM, AB_E_NOMEM, "out of memory while checking %s", path);
     AB_CHECK(rs == AB_OK, AB_E_IO, "cannot write %s: the MAT file written does not read back whole (disk full?)", path);
@@ -368,7 +368,7 @@ cleanup:
 
 static ab_status get_table(ab_ctx *ctx, const char *path, matvar_t *afs, int i, int b, ab_exp_table *t) {
   ab_status st = AB_OK;
-  const char *fa = ab_exp_table_field[b][0], *fm = ab_exp_table_field[b][1], *fv = ab_exp_table_field[b][2];
+  const char *fa = ab_export_table_field[b][0], *fm = ab_export_table_field[b][1], *fv = ab_export_table_field[b][2];
   matvar_t *a = Mat_VarGetStructFieldByName(afs, fa, (size_t)i), *m = Mat_VarGetStructFieldByName(afs, fm, (size_t)i);
   AB_CHECK(a && m && a->class_type == MAT_C_DOUBLE && m->class_type == MAT_C_DOUBLE && a->rank == 2 && m->rank == 2,
            AB_E_INPUT, "%s: airfoils(%d).%s / .%s missing or not double arrays", path, i + 1, fa, fm);
@@ -426,7 +426,7 @@ static matvar_t *read_checked(mat_t *mat, const char *name, size_t file_bytes, i
   return Mat_VarRead(mat, name);
 }
 
-ab_status ab_exp_read_mat(ab_ctx *ctx, const char *path, ab_exp *e) {
+ab_status ab_export_read_mat(ab_ctx *ctx, const char *path, ab_exp *e) {
   ab_status st = AB_OK;
   mat_t *mat = NULL;
   matvar_t *meta = NULL, *v = NULL;
@@ -439,7 +439,7 @@ ab_status ab_exp_read_mat(ab_ctx *ctx, const char *path, ab_exp *e) {
     fbytes = (size_t)sb.st_size;
   }
   /* libmatio trusts every count the file declares: the whole element tree is checked first */
-  AB_TRY(ab_exp_mat5_check(ctx, path));
+  AB_TRY(ab_export_mat5_check(ctx, path));
   AB_TRY(matio_load(ctx, path));
   mat = Mat_Open(path, MAT_ACC_RDONLY);
   AB_CHECK(mat, AB_E_INPUT, "%s: not a readable MAT v5 file (corrupt or truncated?)", path);
@@ -449,31 +449,31 @@ ab_status ab_exp_read_mat(ab_ctx *ctx, const char *path, ab_exp *e) {
   AB_CHECK(struct_ok(meta) && meta->dims[0] * meta->dims[1] == 1, AB_E_INPUT,
            "%s: item 'meta' must be a 1 x 1 struct (got %s)", path, class_name(meta));
   for (int k = 0; k < EXM_NNUM; k++) {
-    matvar_t *x = Mat_VarGetStructFieldByName(meta, ab_exp_num_name[k], 0);
+    matvar_t *x = Mat_VarGetStructFieldByName(meta, ab_export_num_name[k], 0);
     if (k > EXM_FORMAT_VERSION && !x) {
       e->num[k] = 0.0; /* optional: an export written before the item existed */
       continue;
     }
     AB_CHECK(x && x->class_type == MAT_C_DOUBLE && x->data_type == MAT_T_DOUBLE && x->dims[0] * x->dims[1] == 1 &&
                  x->data && x->nbytes >= sizeof(double),
-             AB_E_INPUT, "%s: meta.%s missing or not a number", path, ab_exp_num_name[k]);
+             AB_E_INPUT, "%s: meta.%s missing or not a number", path, ab_export_num_name[k]);
     e->num[k] = *(const double *)x->data;
   }
   AB_CHECK(e->num[EXM_FORMAT_VERSION] == AB_EXPORT_FORMAT_VERSION, AB_E_INPUT,
            "%s: export format version %g, this runtime reads version %d", path, e->num[EXM_FORMAT_VERSION],
            AB_EXPORT_FORMAT_VERSION);
-  AB_TRY(ab_exp_sizes_from_meta(ctx, e, path, 8));
-  AB_TRY(ab_exp_alloc(ctx, e));
+  AB_TRY(ab_export_sizes_from_meta(ctx, e, path, 8));
+  AB_TRY(ab_export_alloc(ctx, e));
   for (int k = 0; k < EXS_NSTR; k++)
-    AB_TRY(get_string(ctx, path, ab_exp_str_name[k], Mat_VarGetStructFieldByName(meta, ab_exp_str_name[k], 0),
+    AB_TRY(get_string(ctx, path, ab_export_str_name[k], Mat_VarGetStructFieldByName(meta, ab_export_str_name[k], 0),
                       &e->str[k]));
   for (int k = 0; k < EXP_NARRAY; k++) {
     int r, c, isv;
-    ab_exp_array_shape(e, k, &r, &c, &isv);
-    v = read_checked(mat, ab_exp_array_name[k], fbytes, &absurd);
+    ab_export_array_shape(e, k, &r, &c, &isv);
+    v = read_checked(mat, ab_export_array_name[k], fbytes, &absurd);
     AB_CHECK(!absurd, AB_E_INPUT, "%s: item '%s' declares dimensions larger than the file (corrupt)", path,
-             ab_exp_array_name[k]);
-    AB_TRY(get_double(ctx, path, ab_exp_array_name[k], v, r, c, isv, e->arr[k]));
+             ab_export_array_name[k]);
+    AB_TRY(get_double(ctx, path, ab_export_array_name[k], v, r, c, isv, e->arr[k]));
     Mat_VarFree(v);
     v = NULL;
   }
@@ -502,8 +502,8 @@ ab_status ab_exp_read_mat(ab_ctx *ctx, const char *path, ab_exp *e) {
              AB_EXPORT_NAME_MAX - 1);
     for (int b = 0; b < 3; b++) AB_TRY(get_table(ctx, path, v, i, b, &e->af[i].t[b]));
   }
-  AB_TRY(ab_exp_check_digest(ctx, e, path));
-  AB_TRY(ab_exp_validate(ctx, e, path));
+  AB_TRY(ab_export_check_digest(ctx, e, path));
+  AB_TRY(ab_export_validate(ctx, e, path));
 cleanup:
   if (v) Mat_VarFree(v); /* guarded: before matio_load the Mat_* pointers are NULL */
   if (meta) Mat_VarFree(meta);
@@ -518,7 +518,7 @@ static matvar_t *mat_cm(const char *name, const double *v, int m, int n) {
   return Mat_VarCreate(name, MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims, (void *)v, 0);
 }
 
-int ab_exp_lti_mat(ab_ctx *ctx, void *matp, const ab_coupling_lti *L, const char *prefix, const char *model_path) {
+int ab_export_lti_mat(ab_ctx *ctx, void *matp, const ab_coupling_lti *L, const char *prefix, const char *model_path) {
   mat_t *mat = (mat_t *)matp;
   char key[64];
   char *in[AB_COUPLING_LTI_NIN_MAX], *out[AB_COUPLING_LTI_NOUT],
@@ -558,7 +558,7 @@ int ab_exp_lti_mat(ab_ctx *ctx, void *matp, const ab_coupling_lti *L, const char
   return ok;
 }
 
-ab_status ab_exp_lti_write_mat(ab_ctx *ctx, const ab_coupling_lti *L, const char *model_path, const char *path) {
+ab_status ab_export_lti_write_mat(ab_ctx *ctx, const ab_coupling_lti *L, const char *model_path, const char *path) {
   ab_status st = AB_OK;
   char tmp[4096];
   mat_t *mat = NULL;
@@ -569,7 +569,7 @@ ab_status ab_exp_lti_write_mat(ab_ctx *ctx, const ab_coupling_lti *L, const char
       tmp, "MATLAB 5.0 MAT-file, written by aeroblade (aeroelastic linear model, docs/cli.md linearize)", MAT_FT_MAT5);
   AB_CHECK(mat, AB_E_IO, "%s: cannot create the MAT file (temporary %s)", path, tmp);
   have_tmp = 1;
-  AB_CHECK(ab_exp_lti_mat(ctx, mat, L, "", model_path), AB_E_IO,
+  AB_CHECK(ab_export_lti_mat(ctx, mat, L, "", model_path), AB_E_IO,
            "%s: writing the MAT file failed (disk full or out of memory?)", path);
   {
     const int rc = Mat_Close(mat);

@@ -325,7 +325,7 @@ cleanup:
   return st;
 }
 
-ab_status ab_exp_mat5_check_buffer(ab_ctx *ctx, const char *path, const unsigned char *b, size_t n) {
+ab_status ab_export_mat5_check_buffer(ab_ctx *ctx, const char *path, const unsigned char *b, size_t n) {
   ab_status st = AB_OK;
   walk w = {ctx, path, b, n, n, 0, 0, ""};
   AB_CHECK(n >= 128, AB_E_INPUT, "%s: not a MAT file: %zu bytes, shorter than the 128-byte MAT header (truncated?)",
@@ -355,7 +355,7 @@ cleanup:
   return st;
 }
 
-ab_status ab_exp_mat5_check(ab_ctx *ctx, const char *path) {
+ab_status ab_export_mat5_check(ab_ctx *ctx, const char *path) {
   ab_status st = AB_OK;
   FILE *f = NULL;
   unsigned char *b = NULL;
@@ -368,7 +368,7 @@ ab_status ab_exp_mat5_check(ab_ctx *ctx, const char *path) {
   AB_CHECK(f, AB_E_IO, "%s: cannot open the export file", path);
   AB_ALLOC(b, n + 1);
   AB_CHECK(fread(b, 1, n, f) == n, AB_E_IO, "%s: cannot read the export file (short read)", path);
-  AB_TRY(ab_exp_mat5_check_buffer(ctx, path, b, n));
+  AB_TRY(ab_export_mat5_check_buffer(ctx, path, b, n));
 cleanup:
   ab_free(b);
   if (f) fclose(f);

@@ -284,7 +284,7 @@ ab_status ab_coupling_runtime_load(ab_ctx *ctx, const char *path, const ab_coupl
     o = *opts;
   else
     ab_coupling_runtime_opts_default(&o);
-  AB_TRY(ab_exp_read(ctx, path, &e));
+  AB_TRY(ab_export_read(ctx, path, &e));
   AB_ALLOC(rt, 1);
   AB_TRY(build_model(ctx, &e, path, rt, &rt->model));
   AB_TRY(build_reduced(ctx, &e, &rt->red));
@@ -310,7 +310,7 @@ ab_status ab_coupling_runtime_load(ab_ctx *ctx, const char *path, const ab_coupl
   *out = rt;
   rt = NULL;
 cleanup:
-  ab_exp_clear(&e);
+  ab_export_clear(&e);
   ab_coupling_runtime_destroy(&rt);
   return st;
 }

@@ -72,7 +72,7 @@ static int same_exp(const ab_exp *a, const ab_exp *b) {
   for (int k = 0; k < EXS_NSTR; k++) bad += strcmp(a->str[k], b->str[k]) != 0;
   for (int k = 0; k < EXP_NARRAY; k++) {
     int r, c, v;
-    ab_exp_array_shape(a, k, &r, &c, &v);
+    ab_export_array_shape(a, k, &r, &c, &v);
     bad += memcmp(a->arr[k], b->arr[k], (size_t)r * (size_t)c * sizeof(double)) != 0;
   }
   for (int k = 0; k < a->ns; k++)
@@ -101,13 +101,13 @@ static void test_identical(ab_ctx *ctx, const ab_input_model *model) {
   o.created = "2026-01-01T00:00:00Z";
   memset(&ej, 0, sizeof ej);
   memset(&em, 0, sizeof em);
-  ab_status st = ab_exp_build(ctx, model, &o, &e);
-  AB_TEST_CHECK(st == AB_OK, "ab_exp_build: %s", ab_test_first_error(ctx));
+  ab_status st = ab_export_build(ctx, model, &o, &e);
+  AB_TEST_CHECK(st == AB_OK, "ab_export_build: %s", ab_test_first_error(ctx));
   if (st != AB_OK) return;
-  AB_TEST_CHECK(ab_exp_write_json(ctx, &e, "same.json") == AB_OK, "write json: %s", ab_test_first_error(ctx));
-  AB_TEST_CHECK(ab_exp_write_mat(ctx, &e, "same.mat") == AB_OK, "write mat: %s", ab_test_first_error(ctx));
-  AB_TEST_CHECK(ab_exp_read(ctx, "same.json", &ej) == AB_OK, "read json: %s", ab_test_first_error(ctx));
-  AB_TEST_CHECK(ab_exp_read(ctx, "same.mat", &em) == AB_OK, "read mat: %s", ab_test_first_error(ctx));
+  AB_TEST_CHECK(ab_export_write_json(ctx, &e, "same.json") == AB_OK, "write json: %s", ab_test_first_error(ctx));
+  AB_TEST_CHECK(ab_export_write_mat(ctx, &e, "same.mat") == AB_OK, "write mat: %s", ab_test_first_error(ctx));
+  AB_TEST_CHECK(ab_export_read(ctx, "same.json", &ej) == AB_OK, "read json: %s", ab_test_first_error(ctx));
+  AB_TEST_CHECK(ab_export_read(ctx, "same.mat", &em) == AB_OK, "read mat: %s", ab_test_first_error(ctx));
   /* the content digest is written by the writers (not in e): compare it between the files, the rest with e */
   AB_TEST_CHECK(ej.str[EXS_CONTENT_SHA256] && em.str[EXS_CONTENT_SHA256] &&
                     strcmp(ej.str[EXS_CONTENT_SHA256], em.str[EXS_CONTENT_SHA256]) == 0,
@@ -120,9 +120,9 @@ static void test_identical(ab_ctx *ctx, const ab_input_model *model) {
   AB_TEST_CHECK(same_exp(&ej, &em) == 0, "JSON and MAT of one model carry identical numbers");
   AB_TEST_CHECK(e.n == 8 && e.ns == 20 && e.nn == 13 && e.p == 6, "GHM export sizes n %d, s %d, N %d, p %d", e.n, e.ns,
                 e.nn, e.p);
-  ab_exp_clear(&e);
-  ab_exp_clear(&ej);
-  ab_exp_clear(&em);
+  ab_export_clear(&e);
+  ab_export_clear(&ej);
+  ab_export_clear(&em);
 }
 
 /* ---- the runtime against the coupling loop `aeroblade simulate` builds -------------------------------- */
@@ -601,7 +601,7 @@ static void test_validate(ab_ctx *ctx) {
   for (int c = 0; c < ncase; c++) {
     ab_exp e;
     ab_ctx_clear(ctx);
-    if (ab_exp_read(ctx, "same.json", &e) != AB_OK) {
+    if (ab_export_read(ctx, "same.json", &e) != AB_OK) {
       AB_TEST_CHECK(0, "re-read same.json: %s", ab_test_first_error(ctx));
       return;
     }
@@ -657,8 +657,8 @@ static void test_validate(ab_ctx *ctx) {
       default:
         break;
     }
-    ab_status st = ab_exp_write_json(ctx, &e, "edited.json");
-    ab_exp_clear(&e);
+    ab_status st = ab_export_write_json(ctx, &e, "edited.json");
+    ab_export_clear(&e);
     ab_coupling_runtime *rt = NULL;
     if (st == AB_OK) st = ab_coupling_runtime_load(ctx, "edited.json", rest_opts(), &rt);
     if (msg[c])

@@ -431,9 +431,9 @@ static void test_angles_as_read(ab_ctx *ctx) {
   ab_exp e;
   memset(&e, 0, sizeof e);
   ab_ctx_clear(ctx);
-  if (ab_exp_read(ctx, EXPORT, &e) != AB_OK || e.naf < 1) {
+  if (ab_export_read(ctx, EXPORT, &e) != AB_OK || e.naf < 1) {
     AB_TEST_CHECK(0, "re-read %s: %s", EXPORT, ab_test_first_error(ctx));
-    ab_exp_clear(&e);
+    ab_export_clear(&e);
     return;
   }
   ab_exp_table *t = &e.af[0].t[0];
@@ -449,8 +449,8 @@ static void test_angles_as_read(ab_ctx *ctx) {
     dec[i] = strtod(b, NULL);
     t->alpha[i] = (dec[i] * AB_DEG) / AB_DEG; /* what an export of a C81 file holding dec[i] lists */
   }
-  ab_status st = ab_exp_write_json(ctx, &e, "rt_angles.json");
-  ab_exp_clear(&e);
+  ab_status st = ab_export_write_json(ctx, &e, "rt_angles.json");
+  ab_export_clear(&e);
   ab_coupling_runtime *rt = NULL;
   if (st == AB_OK) st = ab_coupling_runtime_load(ctx, "rt_angles.json", rest_opts(), &rt);
   AB_TEST_CHECK(st == AB_OK && rt, "export with edited CL angles loads: %s", ab_test_first_error(ctx));

@@ -180,7 +180,7 @@ static void test_structure_only(ab_ctx *ctx) {
     o.format = fmt ? AB_COUPLING_EXPORT_JSON : AB_COUPLING_EXPORT_MAT;
     AB_TEST_CHECK(ab_coupling_export_write(ctx, m, &o, file, NULL) == AB_OK, "structure-only %s: %s", file,
                   ab_test_first_error(ctx));
-    AB_TEST_CHECK(ab_exp_read(ctx, file, &e) == AB_OK, "read back %s: %s", file, ab_test_first_error(ctx));
+    AB_TEST_CHECK(ab_export_read(ctx, file, &e) == AB_OK, "read back %s: %s", file, ab_test_first_error(ctx));
     if (ab_ctx_error_count(ctx) == 0) {
       AB_TEST_CHECK(strcmp(e.str[EXS_INFLOW], "none") == 0 && e.naf == 0 && e.ns == 20, "inflow none, no airfoils");
       /* the first mode of the 5-MW blade at the model's 12.1 rpm: flap, about 0.7 Hz (Jonkman et al. 2009: 0.67 Hz
@@ -190,7 +190,7 @@ static void test_structure_only(ab_ctx *ctx) {
       AB_TEST_NEAR(e.arr[EXP_TWIST][0], m->sections.col[AB_INPUT_COL_TWIST][0] / AB_DEG, 1e-9,
                    "station twist from the section table");
     }
-    ab_exp_clear(&e);
+    ab_export_clear(&e);
     ab_ctx_clear(ctx);
     AB_TEST_CHECK(
         ab_coupling_runtime_load(ctx, file, NULL, &rt) == AB_E_INPUT && ab_test_has_message(ctx, "structure-only"),
