@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "ab_core.h"
@@ -282,7 +283,7 @@ cleanup:
   return st;
 }
 
-void *ab_atomic_file_stream(ab_atomic_file *af) { return af ? af->fp : NULL; }
+FILE *ab_atomic_file_stream(ab_atomic_file *af) { return af ? af->fp : NULL; }
 
 ab_status ab_atomic_file_commit(ab_ctx *ctx, ab_atomic_file **af) {
   ab_status st = AB_OK;
@@ -327,4 +328,10 @@ const char *ab_fmt_double(char *buf, size_t n, double x) {
     if (strtod(buf, NULL) == x) break;
   }
   return buf;
+}
+
+double ab_clock_monotonic(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
