@@ -766,7 +766,7 @@ ab_status ab_coupling_rotor_create(ab_ctx *ctx, const ab_input_model *model, con
   r->ctrl.cyclic_c = model->operating.cyclic_c;
   r->ctrl.cyclic_s = model->operating.cyclic_s;
   r->mu = model->operating.mu;
-  r->lambda_free = model->operating.mu * tan(model->operating.shaft_tilt);
+  r->lambda_free = ab_aero_flight_lambda_free(model->operating.mu, model->operating.shaft_tilt);
   r->area = AB_PI * r->R * r->R;
   r->norm_T = r->rho * r->area * (r->Omega * r->R) * (r->Omega * r->R);
   r->Wa = r->Omega;

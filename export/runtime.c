@@ -299,7 +299,7 @@ ab_status ab_coupling_runtime_load(ab_ctx *ctx, const char *path, const ab_coupl
     rt->dpsi0 = rt->rot->dpsi;
   }
   ab_coupling_rotor_set_flight(rt->rot, rt->model->operating.mu,
-                               rt->model->operating.mu * tan(rt->model->operating.shaft_tilt));
+                               ab_aero_flight_lambda_free(rt->model->operating.mu, rt->model->operating.shaft_tilt));
   AB_TRY(ab_coupling_rotor_init(ctx, rt->rot, 0.0, 1));
   if (o.start == AB_COUPLING_RUNTIME_START_PERIODIC) {
     ab_coupling_rev rev;
