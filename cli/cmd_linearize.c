@@ -90,7 +90,12 @@ int ab_cli_linearize(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
     goto cleanup;
   }
   AB_TRY(ab_coupling_derivatives(ctx, rot, NULL, &dv));
-  AB_TRY(ab_coupling_lti_build(ctx, rot, NULL, &lti));
+  {
+    ab_coupling_lti_opts lo;
+    ab_coupling_lti_opts_default(&lo);
+    lo.gain = &dv; /* forward flight: the averaged model settles where the rotor does */
+    AB_TRY(ab_coupling_lti_build(ctx, rot, &lo, &lti));
+  }
   const char *out = file ? ab_cli_out_path(c, file, obuf, sizeof obuf) : NULL;
   if (out) {
     AB_TRY(ab_coupling_lti_write(ctx, lti, path, out));

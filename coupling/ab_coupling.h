@@ -490,6 +490,9 @@ typedef struct ab_coupling_lti_opts {
   double fd_step;                     /* states (default 1e-6) */
   double input_step;                  /* inputs (default 1e-4) */
   ab_coupling_periodic_opts periodic; /* the periodic state */
+  const ab_coupling_derivs *gain;     /* the quasi-static derivatives at the same point (ab_coupling_derivatives), or
+                                         NULL (default): with them, a time-averaged model's D is corrected so that
+                                         D - C A^-1 B equals them (outputs X .. Q by the flight inputs) */
 } ab_coupling_lti_opts;
 void ab_coupling_lti_opts_default(ab_coupling_lti_opts *o);
 typedef struct ab_coupling_lti {
@@ -499,10 +502,12 @@ typedef struct ab_coupling_lti {
   double y0[AB_COUPLING_LTI_NOUT]; /* the outputs at the operating point (orbit average) */
   double omega, mu;                /* rad/s, advance ratio */
   ab_coupling_controls controls;
-  int averaged;   /* 1: time-averaged over the orbit (forward flight or not axisymmetric); 0: exact (hover) */
-  int speed_free; /* 1: the rotor speed is a state ("rotor speed"; governed: also "rotor azimuth lead", the governor's
-                     integral) and the drive torque an input (nu = 10) */
-  int samples;    /* azimuths of the average */
+  int averaged;     /* 1: time-averaged over the orbit (forward flight or not axisymmetric); 0: exact (hover) */
+  int speed_free;   /* 1: the rotor speed is a state ("rotor speed"; governed: also "rotor azimuth lead", the governor's
+                       integral) and the drive torque an input (nu = 10) */
+  int samples;      /* azimuths of the average */
+  int gain_matched; /* 1: D corrected to the derivatives' steady-state gain (time-averaged, opts.gain given) */
+  double gain_change; /* the largest change of a steady-state gain by that correction, on its output's largest */
 } ab_coupling_lti;
 ab_status ab_coupling_lti_build(ab_ctx *ctx, ab_coupling_rotor *rotor, const ab_coupling_lti_opts *opts,
                                 ab_coupling_lti **lti);

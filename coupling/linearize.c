@@ -171,6 +171,7 @@ const char *ab_coupling_lti_input_name(int i) {
 const char *ab_coupling_lti_output_name(int i) { return i >= 0 && i < AB_COUPLING_LTI_NOUT ? lti_out_names[i] : "?"; }
 
 void ab_coupling_lti_opts_default(ab_coupling_lti_opts *o) {
+  o->gain = NULL;
   o->fd_step = 1e-6;
   o->input_step = 1e-4;
   ab_coupling_periodic_opts_default(&o->periodic);
@@ -437,6 +438,27 @@ ab_status ab_coupling_lti_build(ab_ctx *ctx, ab_coupling_rotor *r, const ab_coup
   m->omega = r->Omega;
   m->mu = r->mu;
   m->controls = bp.c;
+  /* a time-averaged model misses the harmonic coupling's share of the quasi-static response: D takes the difference
+   * to the periodic response's derivatives, so that the model settles where the rotor does */
+  if (o.gain && m->averaged) {
+    double *Xs = W; /* A^-1 B (nx x nu), A factorised in X */
+    memcpy(X, m->A, (size_t)nx * nx * sizeof *X);
+    memcpy(Xs, m->B, (size_t)nx * nu * sizeof *Xs);
+    AB_CHECK(LAPACKE_dgesv(LAPACK_COL_MAJOR, nx, nu, X, nx, ipiv, Xs, nx) == 0, AB_E_NUMERIC,
+             "linear model: singular A (a neutral mode): no steady-state gain to match");
+    for (int k = 0; k < AB_COUPLING_DERIV_NOUT; k++) {
+      double big = 0.0;
+      for (int i = 0; i < AB_COUPLING_LTI_NIN; i++) big = fmax(big, fabs(o.gain->d[k][i]));
+      for (int i = 0; i < AB_COUPLING_LTI_NIN; i++) {
+        double g = m->D[k + (size_t)i * no];
+        for (int j = 0; j < nx; j++) g -= m->C[k + (size_t)j * no] * Xs[j + (size_t)i * nx];
+        const double dd = o.gain->d[k][i] - g;
+        m->D[k + (size_t)i * no] += dd;
+        if (big > 0.0) m->gain_change = fmax(m->gain_change, fabs(dd) / big);
+      }
+    }
+    m->gain_matched = 1;
+  }
   *out = m;
   m = NULL;
 cleanup:

@@ -379,7 +379,9 @@ int ab_export_lti_json(cJSON *obj, const ab_coupling_lti *L, const char *prefix,
        add(info, "cyclic_c_deg", json_num(L->controls.cyclic_c / AB_DEG)) &&
        add(info, "cyclic_s_deg", json_num(L->controls.cyclic_s / AB_DEG)) &&
        add(info, "averaged", cJSON_CreateBool(L->averaged)) && add(info, "samples", json_num(L->samples)) &&
-       add(info, "form", cJSON_CreateString(AB_LTI_FORM_TEXT)) && add(info, "units", cJSON_CreateString(AB_LTI_UNITS));
+       add(info, "gain_matched", cJSON_CreateBool(L->gain_matched)) &&
+       add(info, "gain_change", json_num(L->gain_change)) && add(info, "form", cJSON_CreateString(AB_LTI_FORM_TEXT)) &&
+       add(info, "units", cJSON_CreateString(AB_LTI_UNITS));
   if (ok) {
     ok = add(obj, AB_KEY("info"), info);
     info = NULL;

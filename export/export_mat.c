@@ -536,10 +536,11 @@ int ab_export_lti_mat(ab_ctx *ctx, void *matp, const ab_coupling_lti *L, const c
            put(mat, mat_cellstr(AB_KEY("output_names"), out, L->no));
   ab_free(states);
   if (ok) {
-    static const char *fields[10] = {"model",        "rotor_speed", "mu",      "collective_deg", "cyclic_c_deg",
-                                     "cyclic_s_deg", "averaged",    "samples", "form",           "units"};
+    static const char *fields[12] = {"model",        "rotor_speed",  "mu",       "collective_deg",
+                                     "cyclic_c_deg", "cyclic_s_deg", "averaged", "samples",
+                                     "gain_matched", "gain_change",  "form",     "units"};
     size_t dims[2] = {1, 1};
-    matvar_t *info = Mat_VarCreateStruct(AB_KEY("info"), 2, dims, fields, 10);
+    matvar_t *info = Mat_VarCreateStruct(AB_KEY("info"), 2, dims, fields, 12);
     ok = info && setf(info, "model", 0, mat_string(NULL, model_path)) &&
          setf(info, "rotor_speed", 0, mat_scalar(NULL, L->omega)) && setf(info, "mu", 0, mat_scalar(NULL, L->mu)) &&
          setf(info, "collective_deg", 0, mat_scalar(NULL, L->controls.collective / AB_DEG)) &&
@@ -547,6 +548,8 @@ int ab_export_lti_mat(ab_ctx *ctx, void *matp, const ab_coupling_lti *L, const c
          setf(info, "cyclic_s_deg", 0, mat_scalar(NULL, L->controls.cyclic_s / AB_DEG)) &&
          setf(info, "averaged", 0, mat_scalar(NULL, L->averaged)) &&
          setf(info, "samples", 0, mat_scalar(NULL, L->samples)) &&
+         setf(info, "gain_matched", 0, mat_scalar(NULL, L->gain_matched)) &&
+         setf(info, "gain_change", 0, mat_scalar(NULL, L->gain_change)) &&
          setf(info, "form", 0, mat_string(NULL, AB_LTI_FORM_TEXT)) &&
          setf(info, "units", 0, mat_string(NULL, AB_LTI_UNITS));
     if (ok)

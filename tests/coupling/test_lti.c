@@ -196,6 +196,49 @@ static void forward(ab_ctx *ctx, const ab_input_model *model, const ab_coupling_
                   "forward flight principal derivative (thrust 3 %, torque 6 %: the averaged model drops the harmonic "
                   "coupling)");
     }
+    /* with the derivatives given, D is corrected: the model's steady gain is the rotor's; its response to a 0.2 deg
+     * collective step settles where the loop's revolution mean does (5 %) */
+    ab_coupling_lti *Lg = NULL;
+    ab_coupling_lti_opts lo;
+    ab_coupling_lti_opts_default(&lo);
+    lo.gain = &dv;
+    st = ab_coupling_lti_build(ctx, rot, &lo, &Lg);
+    AB_TEST_CHECK(st == AB_OK && Lg->gain_matched && steady_gain(Lg, G), "gain-matched LTI: %s",
+                  ab_test_first_error(ctx));
+    if (st == AB_OK) {
+      const double eg = gain_error(G, Lg->no, &dv, &kw, &iw);
+      printf("mu 0.2 gain-matched: D changed by up to %.2f %% of an output's largest derivative; gain error %.2g\n",
+             100.0 * Lg->gain_change, eg);
+      AB_TEST_CHECK(eg <= 1e-8, "gain-matched steady gain = the derivatives (%.2g)", eg);
+      const double du = 0.2 * AB_DEG;
+      const int spr = ab_coupling_rotor_steps_per_rev(rot), revs = 8, nt = revs * spr, no = Lg->no;
+      const double dt = ab_coupling_rotor_dpsi(rot) / ab_coupling_rotor_omega(rot);
+      static double lin[8 * 360 * AB_COUPLING_LTI_NOUT];
+      AB_TEST_CHECK(nt <= 8 * 360 && lti_step(Lg, 6, du, dt, nt, lin), "forward-flight LTI step");
+      ab_coupling_controls c;
+      ab_coupling_rotor_get_controls(rot, &c);
+      c.collective += du;
+      ab_coupling_rotor_set_controls(rot, &c);
+      ab_coupling_rotor_restart(rot);
+      ab_coupling_output o;
+      double mz = 0.0, ml = 0.0;
+      for (int t = 0; t < nt && st == AB_OK; t++) {
+        st = ab_coupling_rotor_step(ctx, rot);
+        if (st == AB_OK) st = ab_coupling_rotor_get(ctx, rot, &o);
+        if (t >= nt - spr) {
+          mz += (o.hub_fixed[2] - Lg->y0[2]) / spr;
+          ml += (o.hub_fixed[3] - Lg->y0[3]) / spr;
+        }
+      }
+      AB_TEST_CHECK(st == AB_OK, "forward-flight loop step: %s", ab_test_first_error(ctx));
+      const double lz = lin[(size_t)(nt - 1) * no + 2], ll = lin[(size_t)(nt - 1) * no + 3];
+      printf(
+          "mu 0.2 collective step, revolution 8: thrust LTI %.2f, loop %.2f N; roll moment LTI %.2f, loop %.2f N m "
+          "(derivatives x step: %.2f N, %.2f N m)\n",
+          lz, mz, ll, ml, dv.d[2][6] * du, dv.d[3][6] * du);
+      AB_TEST_REL(lz, mz, 0.05, "forward flight: thrust after the step, gain-matched LTI vs the loop (5 %)");
+    }
+    ab_coupling_lti_destroy(&Lg);
   }
   ab_coupling_lti_destroy(&L);
   ab_coupling_rotor_destroy(&rot);
