@@ -104,6 +104,15 @@ static int lti_step(const ab_coupling_lti *L, int iu, double du, double dt, int 
   return 1;
 }
 
+/* the rotor's collective changed by du (rad), a step: the multistep history restarted */
+static void collective_step(ab_coupling_rotor *rot, double du) {
+  ab_coupling_controls c;
+  ab_coupling_rotor_get_controls(rot, &c);
+  c.collective += du;
+  ab_coupling_rotor_set_controls(rot, &c);
+  ab_coupling_rotor_restart(rot);
+}
+
 static void hover(ab_ctx *ctx, const ab_input_model *model, const ab_coupling_blade *bl) {
   ab_coupling_rotor *rot = NULL;
   ab_coupling_lti *L = NULL;
@@ -122,11 +131,7 @@ static void hover(ab_ctx *ctx, const ab_input_model *model, const ab_coupling_bl
     const double dt = ab_coupling_rotor_dpsi(rot) / ab_coupling_rotor_omega(rot);
     static double lin[8 * 360 * AB_COUPLING_LTI_NOUT], non[8 * 360 * 2];
     AB_TEST_CHECK(nt <= 8 * 360 && lti_step(L, 6, du, dt, nt, lin), "LTI step response");
-    ab_coupling_controls c;
-    ab_coupling_rotor_get_controls(rot, &c);
-    c.collective += du;
-    ab_coupling_rotor_set_controls(rot, &c);
-    ab_coupling_rotor_restart(rot);
+    collective_step(rot, du);
     ab_coupling_output o;
     for (int t = 0; t < nt && st == AB_OK; t++) {
       st = ab_coupling_rotor_step(ctx, rot);
@@ -151,8 +156,7 @@ static void hover(ab_ctx *ctx, const ab_input_model *model, const ab_coupling_bl
       AB_TEST_REL(pl, pn, 0.05, "step response peak, LTI vs the loop (issue 14: 5 %)");
       AB_TEST_REL(sl, sn, 0.05, "step response settled value, LTI vs the loop (issue 14: 5 %)");
     }
-    c.collective -= du;
-    ab_coupling_rotor_set_controls(rot, &c);
+    collective_step(rot, -du);
   }
   st = ab_coupling_derivatives(ctx, rot, NULL, &dv);
   AB_TEST_CHECK(st == AB_OK, "hover derivatives: %s", ab_test_first_error(ctx));
@@ -215,11 +219,7 @@ static void forward(ab_ctx *ctx, const ab_input_model *model, const ab_coupling_
       const double dt = ab_coupling_rotor_dpsi(rot) / ab_coupling_rotor_omega(rot);
       static double lin[8 * 360 * AB_COUPLING_LTI_NOUT];
       AB_TEST_CHECK(nt <= 8 * 360 && lti_step(Lg, 6, du, dt, nt, lin), "forward-flight LTI step");
-      ab_coupling_controls c;
-      ab_coupling_rotor_get_controls(rot, &c);
-      c.collective += du;
-      ab_coupling_rotor_set_controls(rot, &c);
-      ab_coupling_rotor_restart(rot);
+      collective_step(rot, du);
       ab_coupling_output o;
       double mz = 0.0, ml = 0.0;
       for (int t = 0; t < nt && st == AB_OK; t++) {
@@ -283,10 +283,7 @@ static void governed(ab_ctx *ctx, ab_input_model *model, const ab_coupling_blade
     static double lin[8 * 360 * AB_COUPLING_LTI_NOUT], non[8 * 360];
     AB_TEST_CHECK(nt <= 8 * 360 && lti_step(L, 6, du, dt, nt, lin), "governed LTI step response");
     st = ab_coupling_rotor_set_speed_free(ctx, rot, 1, L->y0[6]);
-    ab_coupling_controls c;
-    ab_coupling_rotor_get_controls(rot, &c);
-    c.collective += du;
-    ab_coupling_rotor_set_controls(rot, &c);
+    collective_step(rot, du);
     ab_coupling_output o;
     for (int t = 0; t < nt && st == AB_OK; t++) {
       st = ab_coupling_rotor_step(ctx, rot);
