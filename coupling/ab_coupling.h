@@ -476,11 +476,12 @@ ab_status ab_coupling_derivatives(ab_ctx *ctx, ab_coupling_rotor *rotor, const a
  * inputs of the derivatives (u, v, w, p, q, r, theta_0, theta_1c, theta_1s; SI, rad); y the hub loads X, Y, Z, L, M, N
  * (fixed hub frame, about the rotor centre), the shaft torque Q and the tip-path plane beta_0, beta_1c, beta_1s (rad:
  * the multiblade tip flap over the span). Jacobians by central differences (fd_step of each state class's scale,
- * input_step of the tip speed, Omega or 1 rad); the hover of an axisymmetric rotor gives a constant multiblade system
- * (one azimuth: exact); otherwise the multiblade matrices are averaged over the periodic orbit's steps of one period
- * (1/Nb revolution for identical blades): time-averaged, `averaged` = 1. With the model's rotor.speed_dof free or
- * governed the rotor speed joins the states (about the orbit at the held speed, the governor's integrator at its mean
- * shaft torque) and the drive torque the inputs. The rotor is left at its periodic state, the speed held. */
+ * input_step of the tip speed, Omega or 1 rad); the hover of an axisymmetric rotor on an isotropic body (or none)
+ * gives a constant multiblade system (one azimuth: exact); otherwise the multiblade matrices are averaged over the
+ * periodic orbit's steps of one period (1/Nb revolution for identical blades): time-averaged, `averaged` = 1. With the
+ * model's rotor.speed_dof free or governed the rotor speed joins the states (about the orbit at the held speed, the
+ * governor's integrator at its mean shaft torque) and the drive torque the inputs. The rotor is left at its periodic
+ * state, the speed held. */
 #define AB_COUPLING_LTI_NIN 9 /* the flight inputs; a free or governed speed adds the drive torque Q_drive [N m] */
 #define AB_COUPLING_LTI_NIN_MAX 10
 #define AB_COUPLING_LTI_NOUT 10

@@ -153,6 +153,10 @@ int ab_coupling_axisym_hover(const ab_coupling_rotor *r);
  * group (collective, cyclic cos / sin pairs, differential): qhat, qhat'; inflow, body], and Td = dT/dt (Omega d/dpsi).
  */
 void ab_coupling_mbc_matrices(const ab_coupling_rotor *r, double psi, double *T, double *Td);
+/* 1 when the body looks the same from every azimuth: x with y and pitch with roll, of equal properties (no body: 1);
+ * with the hover of an axisymmetric rotor, the multiblade system is then constant (stability.c's eigen method, the
+ * linear model's single azimuth). */
+int ab_coupling_body_isotropic(const ab_coupling_rotor *r);
 /* Label of kept blade mode i ("1F", "2L", "1T": its dominant tip deflection, numbered by frequency). */
 void ab_coupling_blade_label(const ab_coupling_rotor *r, int i, char *out, size_t len);
 

@@ -251,7 +251,7 @@ ab_status ab_coupling_lti_build(ab_ctx *ctx, ab_coupling_rotor *r, const ab_coup
    * identical blades, a single azimuth in the hover of an axisymmetric rotor (the multiblade system is constant) */
   AB_TRY(ab_coupling_rotor_periodic(ctx, r, &o.periodic, &rev));
   const int ny0 = r->ny, nq = 2 * r->n * r->nb, ni = r->ni, alg = r->inflow_uniform ? ni : 0, nzb = r->nz_body;
-  const int axisym = ab_coupling_axisym_hover(r);
+  const int axisym = ab_coupling_axisym_hover(r) && ab_coupling_body_isotropic(r);
   const int ns = axisym ? 1 : (!r->blades_differ && r->spr % r->nb == 0 ? r->spr / r->nb : r->spr);
   AB_ALLOC(orbit, (size_t)ns * (size_t)ny0);
   AB_ALLOC(psis, ns);

@@ -242,10 +242,10 @@ static void classify(const ab_coupling_rotor *r, double complex s0, double perio
     snprintf(md->label, sizeof md->label, "%s %s (cyclic %d)", branch > 0 ? "progressive" : "regressing", tn, m);
 }
 
-/* 1 when the body looks the same from every azimuth: x with y and pitch with roll, of equal properties */
-static int body_isotropic(const ab_coupling_rotor *r) {
+int ab_coupling_body_isotropic(const ab_coupling_rotor *r) {
   int at[AB_INPUT_BODY_NDOF] = {-1, -1, -1, -1};
-  for (int k = 0; k < r->nz; k++) at[r->zdof[k]] = k;
+  for (int k = 0; k < r->nz; k++)
+    if (r->zdof[k] < AB_INPUT_BODY_NDOF) at[r->zdof[k]] = k;
   for (int p = 0; p < 2; p++) {
     const int a = at[2 * p], b = at[2 * p + 1];
     if ((a < 0) != (b < 0)) return 0;
@@ -303,7 +303,7 @@ ab_status ab_coupling_stability(ab_ctx *ctx, ab_coupling_rotor *r, const ab_coup
     ab_coupling_stab_opts_default(&o);
   const int ny = r->ny, nq = 2 * r->n * r->nb;
   const size_t nn = (size_t)ny * (size_t)ny;
-  const int axisym = ab_coupling_axisym_hover(r) && body_isotropic(r);
+  const int axisym = ab_coupling_axisym_hover(r) && ab_coupling_body_isotropic(r);
   ab_coupling_stab_method method = o.method;
   if (method == AB_COUPLING_STAB_AUTO) method = axisym ? AB_COUPLING_STAB_EIGEN : AB_COUPLING_STAB_FLOQUET;
   AB_CHECK(method != AB_COUPLING_STAB_EIGEN || axisym, AB_E_USAGE,
@@ -311,7 +311,7 @@ ab_status ab_coupling_stability(ab_ctx *ctx, ab_coupling_rotor *r, const ab_coup
            "prescribed hub "
            "motion, an isotropic body); mu = %g%s%s: use floquet",
            r->mu, r->blades_differ ? ", the blades' lag dampers differ" : "",
-           body_isotropic(r) ? "" : ", the body is not isotropic (x and y, pitch and roll differ)");
+           ab_coupling_body_isotropic(r) ? "" : ", the body is not isotropic (x and y, pitch and roll differ)");
   AB_ALLOC(T, nn);
   AB_ALLOC(Td, nn);
   AB_ALLOC(J, nn);

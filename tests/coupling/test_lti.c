@@ -309,6 +309,37 @@ static void governed(ab_ctx *ctx, ab_input_model *model, const ab_coupling_blade
   ab_ctx_clear(ctx);
 }
 
+/* a body that differs between x and y (pitch and roll) makes even the hover's multiblade system periodic: the model is
+ * then averaged, and exact again once the body is made isotropic (as stability's eigen method requires) */
+static void body(ab_ctx *ctx) {
+  ab_input_model *model = NULL;
+  ab_coupling_blade *bl = NULL;
+  ab_status st = ab_input_model_read(ctx, AB_EXAMPLES_DIR "/ghm_body.yaml", &model);
+  if (st == AB_OK) st = ab_coupling_blade_build(ctx, model, NULL, 0, 0.0, 0.0, &bl);
+  for (int iso = 0; iso < 2 && st == AB_OK; iso++) {
+    ab_coupling_rotor *rot = NULL;
+    ab_coupling_lti *L = NULL;
+    if (iso)
+      for (int p = 0; p < 2; p++) {
+        model->body.mass[2 * p + 1] = model->body.mass[2 * p];
+        model->body.stiffness[2 * p + 1] = model->body.stiffness[2 * p];
+        model->body.damping[2 * p + 1] = model->body.damping[2 * p];
+      }
+    st = make_rotor(ctx, model, bl, 0.0, &rot);
+    if (st == AB_OK) st = ab_coupling_lti_build(ctx, rot, NULL, &L);
+    AB_TEST_CHECK(st == AB_OK && L->averaged == !iso,
+                  "GHM on a%s body in hover: the linear model is %s (averaged %d, %d azimuths)",
+                  iso ? "n isotropic" : "n anisotropic", iso ? "exact" : "averaged", L ? L->averaged : -1,
+                  L ? L->samples : 0);
+    ab_coupling_lti_destroy(&L);
+    ab_coupling_rotor_destroy(&rot);
+  }
+  AB_TEST_CHECK(st == AB_OK, "body models: %s", ab_test_first_error(ctx));
+  ab_coupling_blade_destroy(&bl);
+  ab_input_model_destroy(&model);
+  ab_ctx_clear(ctx);
+}
+
 int main(void) {
   ab_ctx *ctx = NULL;
   ab_input_model *model = NULL;
@@ -322,6 +353,7 @@ int main(void) {
     forward(ctx, model, bl);
     governed(ctx, model, bl);
   }
+  body(ctx);
   ab_coupling_blade_destroy(&bl);
   ab_input_model_destroy(&model);
   ab_ctx_destroy(&ctx);
