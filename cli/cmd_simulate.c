@@ -186,6 +186,7 @@ int ab_cli_simulate(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
       cJSON_AddNumberToObject(mean, "beta_1c", sum.last.beta1c / AB_DEG);
       cJSON_AddNumberToObject(mean, "beta_1s", sum.last.beta1s / AB_DEG);
       cJSON_AddNumberToObject(mean, "lambda_mean", sum.last.lambda_mean);
+      cJSON_AddNumberToObject(mean, "lambda_m", sum.last.lambda_m);
       cJSON_AddItemToObject(j, "mean", mean);
       mean = NULL;
     }

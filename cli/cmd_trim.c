@@ -194,6 +194,8 @@ int ab_cli_trim(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
     ab_cli_json_trim_state(j, &tr);
     cJSON_AddNumberToObject(j, "cp", tr.rev.cp);
     cJSON_AddNumberToObject(inf, "lambda_0", tr.rev.lambda_mean);
+    cJSON_AddNumberToObject(inf, "lambda_mean", tr.rev.lambda_mean);
+    cJSON_AddNumberToObject(inf, "lambda_m", tr.rev.lambda_m);
     cJSON_AddItemToObject(j, "inflow", inf);
     {
       /* the periodic solve of the last trim evaluation: Newton shooting residuals (weighted state change) */

@@ -128,6 +128,9 @@ typedef struct ab_coupling_output {
   int n_inflow;
   double inflow[AB_COUPLING_MAX_INFLOW]; /* inflow states */
   double lambda_mean;                    /* disk-average induced inflow ratio */
+  double lambda_m; /* the inflow model's mass-flow (momentum) induced inflow ratio: = lambda_mean for uniform and
+                      Peters-HaQuang; Peters-He's truncated field averages to lambda_mean, which converges to
+                      lambda_m with the harmonics */
 } ab_coupling_output;
 
 typedef struct ab_coupling_rotor ab_coupling_rotor;
@@ -262,6 +265,7 @@ typedef struct ab_coupling_rev {
   double beta0, beta1c, beta1s;                /* rad */
   double tip_w_mean, tip_v_mean, tip_phi_mean; /* m, m, rad */
   double lambda_mean;                          /* disk-average induced inflow, revolution mean */
+  double lambda_m;                             /* mass-flow (momentum) induced inflow, revolution mean */
   double hub_1p[6];                            /* amplitude of the 1/rev harmonic of each fixed-frame hub load */
   double hub_mean[6];
   int revs;        /* revolutions used (periodic solve): fixed-point revolutions plus the shooting maps

@@ -137,6 +137,7 @@ ab_status ab_coupling_rotor_rev(ab_ctx *ctx, ab_coupling_rotor *r, ab_coupling_r
     rev->tip_v_mean += o.tip_v[0];
     rev->tip_phi_mean += o.tip_phi[0];
     rev->lambda_mean += o.lambda_mean;
+    rev->lambda_m += o.lambda_m;
     for (int d = 0; d < 6; d++) {
       rev->hub_mean[d] += o.hub_fixed[d];
       hc[d] += 2.0 * o.hub_fixed[d] * c;
@@ -157,6 +158,7 @@ ab_status ab_coupling_rotor_rev(ab_ctx *ctx, ab_coupling_rotor *r, ab_coupling_r
   rev->tip_v_mean /= N;
   rev->tip_phi_mean /= N;
   rev->lambda_mean /= N;
+  rev->lambda_m /= N;
   for (int d = 0; d < 6; d++) {
     rev->hub_mean[d] /= N;
     rev->hub_1p[d] = hypot(hc[d] / N, hs[d] / N);

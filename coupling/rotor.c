@@ -1906,8 +1906,9 @@ ab_status ab_coupling_rotor_get(ab_ctx *ctx, ab_coupling_rotor *r, ab_coupling_o
     ab_aero_inflow_flight fl = {r->mu * sc, r->lambda_free * sc};
     ab_aero_inflow_summary(r->inflow, &fl, r->y + 2 * n * r->nb, &ir);
     out->lambda_mean = ir.lambda_mean;
+    out->lambda_m = ir.lambda_m;
   } else {
-    out->lambda_mean = r->opts.lambda_fixed;
+    out->lambda_mean = out->lambda_m = r->opts.lambda_fixed;
   }
 cleanup:
   return st;

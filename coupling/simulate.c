@@ -131,6 +131,7 @@ ab_status ab_coupling_simulate_rows(ab_ctx *ctx, ab_coupling_rotor *r, int revs,
       rev->tip_v_mean += o.tip_v[0] / N;
       rev->tip_phi_mean += o.tip_phi[0] / N;
       rev->lambda_mean += o.lambda_mean / N;
+      rev->lambda_m += o.lambda_m / N;
       for (int d = 0; d < 6; d++) rev->hub_mean[d] += o.hub_fixed[d] / N;
       run = ab_coupling_rotor_step(ctx, r);
       if (run == AB_OK) steps++;

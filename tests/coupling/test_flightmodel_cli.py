@@ -72,6 +72,28 @@ if r.returncode == 0:
     check(abs(L["y0"][7] * 180 / 3.141592653589793 - j["trim"]["beta_0"]) <= 1e-3 * abs(j["trim"]["beta_0"]),
           "y0 beta_0 %.6f rad vs trim's %.6f deg" % (L["y0"][7], j["trim"]["beta_0"]))
 
+# the inflow reported both ways (trim --json): lambda_m, the mass-flow inflow, is momentum theory's sqrt(CT/2) in hover;
+# Peters-HaQuang's disk average lambda_mean equals it, Peters-He's truncated field averages to another value that
+# converges to it with the harmonics (docs/theory.md)
+import re as _re
+body_src = open(os.path.join(args.examples, "ghm_body.yaml")).read()
+body_src = _re.sub(r"(ghm_sections\.csv|ghm_airfoil\.c81)", lambda mm: os.path.join(args.examples, mm.group(1)), body_src)
+open("ghm_body_abs.yaml", "w").write(body_src)
+for name, path in (("Peters-HaQuang", GHM), ("Peters-He", "ghm_body_abs.yaml")):
+    r = run("trim", path, "--ct", "0.0065", "--json")
+    check(r.returncode == 0, "trim %s: %s" % (name, r.stderr[-200:]))
+    if r.returncode == 0:
+        t = json.loads(r.stdout)
+        lm, lmean, ct = t["inflow"]["lambda_m"], t["inflow"]["lambda_mean"], t["ct"]
+        mom = (ct / 2) ** 0.5
+        print("%s: lambda_m %.8f, lambda_mean %.8f, sqrt(CT/2) %.8f" % (name, lm, lmean, mom))
+        check(abs(lm / mom - 1) <= 1e-5, "%s: lambda_m = sqrt(CT/2) in hover (%.3g)" % (name, lm / mom - 1))
+        if name == "Peters-HaQuang":
+            check(abs(lmean / lm - 1) <= 1e-12, "Peters-HaQuang: lambda_mean = lambda_m")
+        else:
+            check(abs(lmean / lm - 1) > 1e-4, "Peters-He 4 harmonics: the field's average differs from lambda_m (%.3g)"
+                  % (lmean / lm - 1))
+
 # export --linear
 r = run("export", GHM, "--linear", "-o", "ghm_lin.json", "--json")
 check(r.returncode == 0, "export --linear: %s" % r.stderr[-300:])
