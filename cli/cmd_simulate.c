@@ -135,12 +135,7 @@ int ab_cli_simulate(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
     }
   }
   AB_TRY(ab_coupling_rotor_init(ctx, rot, 0.0, 1));
-  if (free_speed) {
-    /* the governor's integrator starts at the shaft torque of the starting state */
-    ab_coupling_output out;
-    AB_TRY(ab_coupling_rotor_get(ctx, rot, &out));
-    AB_TRY(ab_coupling_rotor_set_speed_free(ctx, rot, 1, fmax(0.0, -out.hub_fixed[5])));
-  }
+  if (free_speed) AB_TRY(ab_coupling_rotor_release_speed(ctx, rot));
   const char *hpath = hist ? ab_cli_out_path(c, hist, hbuf, sizeof hbuf) : NULL;
   st = ab_coupling_simulate_rows(ctx, rot, revs, hpath, plot ? &rows : NULL, &nrow, &sum);
   if (st != AB_OK && st != AB_E_DIVERGED) goto cleanup;

@@ -168,6 +168,9 @@ ab_status ab_coupling_rotor_set_omega(ab_ctx *ctx, ab_coupling_rotor *rotor, dou
  * periodic solution, trim, stability and derivatives are at a fixed speed and refuse a free one (AB_E_USAGE).
  * AB_E_USAGE for on = 1 when the model's speed_dof is fixed. No allocation. */
 ab_status ab_coupling_rotor_set_speed_free(ab_ctx *ctx, ab_coupling_rotor *rotor, int on, double q_ff);
+/* ab_coupling_rotor_set_speed_free(on = 1) from the current state, the governor's integrator starting at its shaft
+ * torque (at least 0): the start of `simulate` and of the runtime. */
+ab_status ab_coupling_rotor_release_speed(ab_ctx *ctx, ab_coupling_rotor *rotor);
 /* 1 while the rotor speed is a degree of freedom. */
 int ab_coupling_rotor_speed_free(const ab_coupling_rotor *rotor);
 

@@ -160,6 +160,10 @@ int ab_coupling_body_isotropic(const ab_coupling_rotor *r);
 /* Label of kept blade mode i ("1F", "2L", "1T": its dominant tip deflection, numbered by frequency). */
 void ab_coupling_blade_label(const ab_coupling_rotor *r, int i, char *out, size_t len);
 
+/* Difference steps of the states of y0: fd times each state's scale (displacements, rates, then the inflow, body and
+ * speed states on the largest of them, at least 1e-4), into d (ny). */
+void ab_coupling_fd_steps(const ab_coupling_rotor *r, const double *y0, double fd, double *d);
+
 /* Forget the multistep history and the evaluation cache (after a change of state; ab_coupling_rotor_restart). */
 void ab_coupling_rotor_history_reset(ab_coupling_rotor *r);
 /* dy/dt at blade-0 azimuth psi (rad) and state y (stores the section loads of this evaluation). */

@@ -236,7 +236,7 @@ ab_status ab_coupling_lti_build(ab_ctx *ctx, ab_coupling_rotor *r, const ab_coup
   base_point bp;
   ab_coupling_rev rev;
   double *orbit = NULL, *psis = NULL, *J = NULL, *T = NULL, *Td = NULL, *W = NULL, *X = NULL, *fp = NULL, *fm = NULL;
-  double *y = NULL, *yx = NULL;
+  double *y = NULL, *yx = NULL, *hs = NULL;
   lapack_int *ipiv = NULL;
   int *keep = NULL;
   AB_CHECK(r && out, AB_E_USAGE, "ab_coupling_lti_build: NULL argument");
@@ -263,7 +263,7 @@ ab_status ab_coupling_lti_build(ab_ctx *ctx, ab_coupling_rotor *r, const ab_coup
   /* a free or governed speed: its states join (the drive torque's integrator at the orbit's mean shaft torque) and the
    * drive torque is an input; a free rotor's azimuth lead is dropped (no force depends on it: a neutral phase) */
   const int spd = r->sp_mode != AB_INPUT_SPEED_FIXED;
-  if (spd) AB_TRY(ab_coupling_rotor_set_speed_free(ctx, r, 1, rev.cq * r->norm_T * r->R));
+  if (spd) AB_TRY(ab_coupling_rotor_set_speed_free(ctx, r, 1, -rev.hub_mean[5]));
   const int ny = r->ny, lead = spd ? r->zoff + r->nz - 1 : -1;
   const int nu = AB_COUPLING_LTI_NIN + spd, no = AB_COUPLING_LTI_NOUT;
   AB_ALLOC(keep, ny);
@@ -293,24 +293,13 @@ ab_status ab_coupling_lti_build(ab_ctx *ctx, ab_coupling_rotor *r, const ab_coup
   AB_ALLOC(X, (size_t)ny * ny);
   AB_ALLOC(y, ny);
   AB_ALLOC(yx, ny);
+  AB_ALLOC(hs, ny);
   AB_ALLOC(fp, nr);
   AB_ALLOC(fm, nr);
   AB_ALLOC(ipiv, ny);
-  /* difference steps: fd_step of each state class's scale (modal displacements, rates, inflow, body; the speed states
-   * on 1e-3 rad and 1e-3 Omega), input_step of the tip speed (velocities), of Omega (rates), in rad (controls) or of
-   * the rotor's aerodynamic torque scale rho A (Omega R)^2 R (drive torque) */
-  double sq = r->q_floor, sv = r->Omega * r->q_floor, sx = 1e-6, sz = 1e-6;
-  for (int j = 0; j < ns; j++) {
-    const double *yj = orbit + (size_t)j * ny0;
-    for (int b = 0; b < r->nb; b++)
-      for (int i = 0; i < r->n; i++) {
-        sq = fmax(sq, fabs(yj[b * 2 * r->n + i]));
-        sv = fmax(sv, fabs(yj[b * 2 * r->n + r->n + i]));
-      }
-    for (int k = nq; k < nq + ni; k++) sx = fmax(sx, fabs(yj[k]));
-    for (int k = r->zoff; k < ny0; k++) sz = fmax(sz, fabs(yj[k]));
-  }
-  sv = fmax(sv, r->Omega * sq);
+  /* difference steps: the states' as the loop's other Jacobians take them (ab_coupling_fd_steps), the inputs'
+   * input_step of the tip speed (velocities), of Omega (rates), in rad (controls) or of the rotor's aerodynamic torque
+   * scale rho A (Omega R)^2 R (drive torque) */
   for (int j = 0; j < ns; j++) {
     /* the orbit's state in the layout with the speed states (lead and speed change 0) */
     const double *yj = orbit + (size_t)j * ny0;
@@ -320,14 +309,12 @@ ab_status ab_coupling_lti_build(ab_ctx *ctx, ab_coupling_rotor *r, const ab_coup
       if (spd) yx[r->zoff + k * r->nz + nzb] = 0.0;
     }
     const double *y0 = yx;
+    ab_coupling_fd_steps(r, y0, o.fd_step, hs);
     for (int c = 0; c < nc; c++) {
       const int in = c - ny;
       double h;
       if (c < ny) {
-        const int sp = spd && (c == lead || c == lead + r->nz);
-        const double s =
-            sp ? (c == lead ? 1e-3 : 1e-3 * r->Omega) : (c < nq ? ((c / r->n) % 2 ? sv : sq) : (c < nq + ni ? sx : sz));
-        h = o.fd_step * fmax(s, fabs(y0[c]));
+        h = hs[c];
       } else if (in == AB_COUPLING_LTI_NIN) {
         h = o.input_step * r->norm_T * r->R;
       } else {
@@ -480,6 +467,7 @@ cleanup:
   ab_free(X);
   ab_free(y);
   ab_free(yx);
+  ab_free(hs);
   ab_free(fp);
   ab_free(fm);
   ab_free(ipiv);

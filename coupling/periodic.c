@@ -262,9 +262,7 @@ cleanup:
   return st;
 }
 
-/* Difference steps of the states of y0: fd times each state's scale (displacements, rates, then the inflow and body
- * states on the largest of them, at least 1e-4), into d (ny). */
-static void fd_steps(const ab_coupling_rotor *r, const double *y0, double fd, double *d) {
+void ab_coupling_fd_steps(const ab_coupling_rotor *r, const double *y0, double fd, double *d) {
   const int ny = r->ny, nq = 2 * r->n * r->nb;
   double sq, sqd, sx = 1e-4;
   state_scales(r, y0, &sq, &sqd);
@@ -278,7 +276,7 @@ static ab_status jacobian(ab_ctx *ctx, ab_coupling_rotor *r, const double *y0, c
   ab_status st = AB_OK;
   const int ny = r->ny;
   double *d = r->sh_best; /* free during the differences (newton() refills it) */
-  fd_steps(r, y0, fd, d);
+  ab_coupling_fd_steps(r, y0, fd, d);
   for (int j = 0; j < ny; j++) {
     memcpy(r->sh_yp, y0, (size_t)ny * sizeof *y0);
     r->sh_yp[j] += d[j];
@@ -327,7 +325,7 @@ static ab_status lin_jacobian(ab_ctx *ctx, ab_coupling_rotor *r, const double *y
     const double psim = r->psi;
     memcpy(ym, r->y, (size_t)ny * sizeof *ym);
     AB_TRY(ab_coupling_rhs(ctx, r, psim, ym, g0));
-    fd_steps(r, ym, fd, d);
+    ab_coupling_fd_steps(r, ym, fd, d);
     for (int j = 0; j < ny; j++) {
       const double yj = ym[j];
       ym[j] = yj + d[j];
@@ -544,7 +542,7 @@ static ab_status equilibrium(ab_ctx *ctx, ab_coupling_rotor *r, const ab_couplin
   memcpy(r->yrev, r->y, (size_t)ny * sizeof *y0); /* the starting state, restored when this fails */
   for (int it = 0; it < 20; it++) {
     AB_TRY(eq_residual(ctx, r, psi, y0, g));
-    fd_steps(r, y0, fd, dx);
+    ab_coupling_fd_steps(r, y0, fd, dx);
     for (int j = 0; j < ny; j++) {
       memcpy(r->ya, y0, (size_t)ny * sizeof *y0);
       r->ya[j] += dx[j];

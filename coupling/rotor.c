@@ -863,10 +863,17 @@ ab_status ab_coupling_rotor_set_speed_free(ab_ctx *ctx, ab_coupling_rotor *r, in
     r->nN = r->n * r->nb + r->ni + r->nz;
     r->Wa = r->Omega;
     r->jac_ok = 0;
-    ab_coupling_rotor_history_reset(r);
     AB_TRY(step_setup(ctx, r, 0));
   }
   ab_coupling_rotor_history_reset(r);
+cleanup:
+  return st;
+}
+ab_status ab_coupling_rotor_release_speed(ab_ctx *ctx, ab_coupling_rotor *r) {
+  ab_status st = AB_OK;
+  ab_coupling_output out;
+  AB_TRY(ab_coupling_rotor_get(ctx, r, &out));
+  AB_TRY(ab_coupling_rotor_set_speed_free(ctx, r, 1, fmax(0.0, -out.hub_fixed[5])));
 cleanup:
   return st;
 }

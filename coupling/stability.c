@@ -301,7 +301,7 @@ ab_status ab_coupling_stability(ab_ctx *ctx, ab_coupling_rotor *r, const ab_coup
     o = *opts;
   else
     ab_coupling_stab_opts_default(&o);
-  const int ny = r->ny, nq = 2 * r->n * r->nb;
+  const int ny = r->ny;
   const size_t nn = (size_t)ny * (size_t)ny;
   const int axisym = ab_coupling_axisym_hover(r) && ab_coupling_body_isotropic(r);
   ab_coupling_stab_method method = o.method;
@@ -336,19 +336,9 @@ ab_status ab_coupling_stability(ab_ctx *ctx, ab_coupling_rotor *r, const ab_coup
   ab_coupling_mbc_matrices(r, psi0, T, Td);
   if (method == AB_COUPLING_STAB_EIGEN) {
     /* A = d(rhs)/dy at the steady state by central differences (steps as the monodromy's) */
-    double sq = 0.0, sqd = 0.0, sx = 1e-4;
-    for (int i = 0; i < nq; i++) {
-      if ((i / r->n) % 2)
-        sqd = fmax(sqd, fabs(y0[i]));
-      else
-        sq = fmax(sq, fabs(y0[i]));
-    }
-    for (int i = nq; i < ny; i++) sx = fmax(sx, fabs(y0[i]));
-    sq = fmax(sq, r->q_floor);
-    sqd = fmax(sqd, r->Omega * sq);
+    ab_coupling_fd_steps(r, y0, fd, r->sh_best);
     for (int j = 0; j < ny; j++) {
-      const double scale = j >= nq ? sx : ((j / r->n) % 2 ? sqd : sq);
-      const double d = fd * fmax(fabs(y0[j]), scale);
+      const double d = r->sh_best[j];
       memcpy(r->sh_yp, y0, (size_t)ny * sizeof *y0);
       r->sh_yp[j] = y0[j] + d;
       AB_TRY(ab_coupling_rhs(ctx, r, psi0, r->sh_yp, fp));

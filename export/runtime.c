@@ -84,11 +84,7 @@ static void start_here(ab_coupling_rotor *r) {
  * the state's shaft torque. */
 static ab_status speed_release(ab_ctx *ctx, ab_coupling_runtime *rt) {
   ab_status st = AB_OK;
-  if (rt->model->rotor.speed_dof != AB_INPUT_SPEED_FIXED) {
-    ab_coupling_output out;
-    AB_TRY(ab_coupling_rotor_get(ctx, rt->rot, &out));
-    AB_TRY(ab_coupling_rotor_set_speed_free(ctx, rt->rot, 1, fmax(0.0, -out.hub_fixed[5])));
-  }
+  if (rt->model->rotor.speed_dof != AB_INPUT_SPEED_FIXED) AB_TRY(ab_coupling_rotor_release_speed(ctx, rt->rot));
 cleanup:
   return st;
 }
