@@ -88,6 +88,13 @@ int ab_cli_linearize(ab_ctx *ctx, ab_cli_args *args, const ab_cli_common *common
  * messages. */
 struct ab_coupling_blade;
 struct ab_coupling_trim_result;
+struct ab_coupling_derivs;
+struct ab_coupling_lti;
+struct ab_coupling_rotor;
+/* At the rotor's periodic operating point: the derivatives into *dv and the linear model with its steady-state gain
+ * matched to them (the model of `linearize -o` and `export --linear`). */
+ab_status ab_cli_linear_model(ab_ctx *ctx, struct ab_coupling_rotor *rot, struct ab_coupling_derivs *dv,
+                              struct ab_coupling_lti **lti);
 struct ab_coupling_rotor;
 struct ab_input_model;
 ab_status ab_cli_operating_point(ab_ctx *ctx, ab_cli_args *args, const char *cmd, const struct ab_input_model *model,

@@ -103,11 +103,7 @@ int ab_cli_export(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
       goto cleanup;
     }
     ab_coupling_derivs dv;
-    ab_coupling_lti_opts lo;
-    AB_TRY(ab_coupling_derivatives(ctx, rot, NULL, &dv));
-    ab_coupling_lti_opts_default(&lo);
-    lo.gain = &dv; /* forward flight: the averaged model settles where the rotor does */
-    AB_TRY(ab_coupling_lti_build(ctx, rot, &lo, &lti));
+    AB_TRY(ab_cli_linear_model(ctx, rot, &dv, &lti));
     eo.linear = lti;
   }
   if (ab_cli_unused(ctx, a)) {

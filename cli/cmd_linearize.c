@@ -61,6 +61,17 @@ cleanup:
   return st;
 }
 
+ab_status ab_cli_linear_model(ab_ctx *ctx, ab_coupling_rotor *rot, ab_coupling_derivs *dv, ab_coupling_lti **lti) {
+  ab_status st = AB_OK;
+  ab_coupling_lti_opts lo;
+  AB_TRY(ab_coupling_derivatives(ctx, rot, NULL, dv));
+  ab_coupling_lti_opts_default(&lo);
+  lo.gain = dv; /* forward flight: the averaged model settles where the rotor does */
+  AB_TRY(ab_coupling_lti_build(ctx, rot, &lo, lti));
+cleanup:
+  return st;
+}
+
 int ab_cli_linearize(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
   ab_status st = AB_OK;
   ab_input_model *model = NULL;
@@ -89,13 +100,7 @@ int ab_cli_linearize(ab_ctx *ctx, ab_cli_args *a, const ab_cli_common *c) {
     st = AB_E_USAGE;
     goto cleanup;
   }
-  AB_TRY(ab_coupling_derivatives(ctx, rot, NULL, &dv));
-  {
-    ab_coupling_lti_opts lo;
-    ab_coupling_lti_opts_default(&lo);
-    lo.gain = &dv; /* forward flight: the averaged model settles where the rotor does */
-    AB_TRY(ab_coupling_lti_build(ctx, rot, &lo, &lti));
-  }
+  AB_TRY(ab_cli_linear_model(ctx, rot, &dv, &lti));
   const char *out = file ? ab_cli_out_path(c, file, obuf, sizeof obuf) : NULL;
   if (out) {
     AB_TRY(ab_coupling_lti_write(ctx, lti, path, out));
